@@ -1,0 +1,1 @@
+"""Domain files shipped with Tabula (installed as ``tabula.domains``); see domains/README.md."""

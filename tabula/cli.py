@@ -1,0 +1,65 @@
+"""The ``tabula`` command line: a thin layer over the library.
+
+Each subcommand lives in :mod:`tabula.commands` as a module with ``add_arguments(parser)`` and
+``run(args) -> int``; this file only dispatches. Any :class:`~tabula.errors.TabulaError` becomes
+one line on stderr and exit status 2 (bad input or unusable environment); a command returns 0 on
+success and 1 when the answer is "no" (no admissible trace, a property fails).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from typing import Sequence
+
+from tabula import __version__
+from tabula.errors import TabulaError
+
+COMMANDS = ("validate", "parse", "synthesize", "bench", "export-encoding", "verify", "simulate", "render")
+"""Subcommands, in the order ``tabula --help`` lists them; each is a module of tabula.commands."""
+
+
+def _command_module(name: str):
+    try:
+        return importlib.import_module(f"tabula.commands.{name.replace('-', '_')}")
+    except ModuleNotFoundError as exc:
+        if exc.name == f"tabula.commands.{name.replace('-', '_')}":
+            return None
+        raise
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="tabula", description="Synthesize robot programs from speech and sketches.")
+    parser.add_argument("--version", action="version", version=f"tabula {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        module = _command_module(name)
+        if module is None:
+            continue
+        doc = (module.__doc__ or "").strip().splitlines()[0] if module.__doc__ else ""
+        p = sub.add_parser(name, help=doc, description=module.__doc__)
+        module.add_arguments(p)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the exit status (0 ok, 1 a negative answer, 2 bad input)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "_run", None):
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        return int(args._run(args) or 0)
+    except TabulaError as exc:
+        print(f"tabula {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"tabula {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,253 @@
+"""Domain: action schemas, robot-state variables and the entity catalog.
+
+A domain says what a robot can do (actions with pre- and postconditions over a small robot
+state), which words name each action (WordNet synsets and plain lemmas), and which entities
+exist and of what categories. Order matters: actions and catalog entities are listed in the
+order that breaks ties between equally cheap traces.
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+from functools import cached_property
+from typing import Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+__all__ = [
+    "ActionType",
+    "ParamRef",
+    "Value",
+    "Parameter",
+    "ActionSchema",
+    "StateVariable",
+    "Entity",
+    "Domain",
+    "SPEECH",
+    "NOTHING",
+]
+
+SPEECH = "content"
+"""The category of a speech argument: free text taken from the utterance, never invented."""
+
+NOTHING = ""
+"""The value of an entity-valued state variable that holds no entity (the robot carries nothing)."""
+
+
+class Frozen(BaseModel):
+    """Base of every model: immutable and strict about unknown fields."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class ActionType(str, Enum):
+    """How an action can appear in a program."""
+
+    command = "command"  # something the robot does
+    trigger = "trigger"  # an event the robot waits for
+    conditional = "conditional"  # a test of the world or of a variable
+
+
+class ParamRef(Frozen):
+    """A condition value that refers to an argument of the action: ``{"param": "item"}``."""
+
+    param: str
+
+
+Value = Union[bool, str, ParamRef]
+"""A condition value: a boolean, an entity name (``""`` for nothing), or a parameter reference."""
+
+
+class Parameter(Frozen):
+    """One formal argument of an action, typed by an entity category."""
+
+    name: str = Field(min_length=1)
+    category: str = Field(min_length=1)
+
+    @property
+    def is_speech(self) -> bool:
+        """Speech arguments take text from the utterance, not entities."""
+        return self.category == SPEECH
+
+
+class ActionSchema(Frozen):
+    """An action of the domain (ungrounded)."""
+
+    name: str = Field(min_length=1)
+    types: tuple[ActionType, ...] = Field(min_length=1)
+    params: tuple[Parameter, ...] = ()
+    preconditions: dict[str, Value] = {}
+    postconditions: dict[str, Value] = {}
+    synsets: tuple[str, ...] = ()
+    lemmas: tuple[str, ...] = ()
+    doc: str = ""
+
+    @model_validator(mode="after")
+    def _check_refs(self) -> "ActionSchema":
+        names = [p.name for p in self.params]
+        if len(set(names)) != len(names):
+            raise ValueError(f"action {self.name!r} has duplicate parameter names {names}")
+        for kind, conds in (("preconditions", self.preconditions), ("postconditions", self.postconditions)):
+            for var, value in conds.items():
+                if isinstance(value, ParamRef) and value.param not in names:
+                    raise ValueError(
+                        f"action {self.name!r}: {kind}[{var!r}] refers to unknown parameter {value.param!r}"
+                    )
+        return self
+
+    @property
+    def is_command(self) -> bool:
+        return ActionType.command in self.types
+
+    @property
+    def is_trigger(self) -> bool:
+        return ActionType.trigger in self.types
+
+    @property
+    def is_noop(self) -> bool:
+        """Argument-free and without effect: never inserted by synthesis (``idle``)."""
+        return not self.params and not self.preconditions and not self.postconditions
+
+    def param(self, name: str) -> Parameter:
+        for p in self.params:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+
+class StateVariable(Frozen):
+    """A robot-state variable. ``initial=None``: undefined at start, so preconditions on it hold vacuously."""
+
+    name: str = Field(min_length=1)
+    type: Literal["bool", "entity"]
+    initial: bool | str | None = None
+
+    @model_validator(mode="after")
+    def _check_initial(self) -> "StateVariable":
+        if self.initial is None:
+            return self
+        if self.type == "bool" and not isinstance(self.initial, bool):
+            raise ValueError(f"state variable {self.name!r} is bool but its initial value is {self.initial!r}")
+        if self.type == "entity" and not isinstance(self.initial, str):
+            raise ValueError(f"state variable {self.name!r} holds an entity but its initial value is {self.initial!r}")
+        return self
+
+
+class Entity(Frozen):
+    """A catalog entry: a name and the categories it belongs to."""
+
+    name: str = Field(min_length=1)
+    categories: tuple[str, ...] = Field(min_length=1)
+
+
+class Domain(Frozen):
+    """A complete domain: state variables, actions and entity catalog.
+
+    ``abstract_categories`` are categories whose entities are not physical objects (speech,
+    stories): their arguments need no locality and are never created in the world.
+    ``location_variable`` and ``carry_variable`` name the state variables that hold the robot's
+    location and the item it carries (the semantics of visits and locality refer to them).
+    """
+
+    name: str = Field(min_length=1)
+    description: str = ""
+    move_action: str = "moveTo"
+    location_variable: str = "currLocation"
+    carry_variable: str = "carryingItem"
+    abstract_categories: tuple[str, ...] = (SPEECH, "narrative")
+    state: tuple[StateVariable, ...]
+    actions: tuple[ActionSchema, ...]
+    catalog: tuple[Entity, ...] = ()
+
+    @model_validator(mode="after")
+    def _check(self) -> "Domain":
+        _unique("state variable", [v.name for v in self.state])
+        _unique("action", [a.name for a in self.actions])
+        _unique("catalog entity", [e.name for e in self.catalog])
+        variables = {v.name: v for v in self.state}
+        for action in self.actions:
+            for kind, conds in (("preconditions", action.preconditions), ("postconditions", action.postconditions)):
+                for var, value in conds.items():
+                    if var not in variables:
+                        raise ValueError(
+                            f"action {action.name!r}: {kind} name undefined state variable {var!r}"
+                        )
+                    _check_value_type(action, kind, variables[var], value)
+        for special in (self.location_variable, self.carry_variable):
+            if special not in variables:
+                raise ValueError(f"state variable {special!r} is not declared")
+        move = self.actions_by_name.get(self.move_action)
+        if move is None:
+            raise ValueError(f"move action {self.move_action!r} is not among the actions")
+        if len(move.params) != 1:
+            raise ValueError(f"move action {self.move_action!r} must take exactly one parameter")
+        return self
+
+    @cached_property
+    def actions_by_name(self) -> dict[str, ActionSchema]:
+        return {a.name: a for a in self.actions}
+
+    @cached_property
+    def entities_by_name(self) -> dict[str, Entity]:
+        return {e.name: e for e in self.catalog}
+
+    @cached_property
+    def variables(self) -> dict[str, StateVariable]:
+        return {v.name: v for v in self.state}
+
+    @cached_property
+    def action_order(self) -> dict[str, int]:
+        """Position of each action in the domain file: the tie-breaking order of actions."""
+        return {a.name: i for i, a in enumerate(self.actions)}
+
+    @cached_property
+    def entity_order(self) -> dict[str, int]:
+        """Position of each entity in the catalog: the tie-breaking order of entities."""
+        return {e.name: i for i, e in enumerate(self.catalog)}
+
+    def action(self, name: str) -> ActionSchema:
+        """The action called ``name``; :class:`~tabula.errors.DomainError` if the domain lacks it."""
+        try:
+            return self.actions_by_name[name]
+        except KeyError:
+            from tabula.errors import DomainError
+
+            raise DomainError("action", name, f"domain {self.name!r} has no such action") from None
+
+    def categories_of(self, entity: str) -> tuple[str, ...]:
+        """Catalog categories of ``entity``; () for a name the catalog does not know."""
+        found = self.entities_by_name.get(entity)
+        return found.categories if found else ()
+
+    def entities_of(self, category: str) -> tuple[str, ...]:
+        """Catalog entities of ``category``, in catalog order."""
+        return tuple(e.name for e in self.catalog if category in e.categories)
+
+    def is_abstract(self, category: str) -> bool:
+        return category in self.abstract_categories
+
+    def initial_state(self) -> dict[str, bool | str]:
+        """The defined part of the initial robot state."""
+        return {v.name: v.initial for v in self.state if v.initial is not None}
+
+
+def _unique(kind: str, names: list[str]) -> None:
+    seen: set[str] = set()
+    for n in names:
+        if n in seen:
+            raise ValueError(f"duplicate {kind} name {n!r}")
+        seen.add(n)
+
+
+def _check_value_type(action: ActionSchema, kind: str, var: StateVariable, value: Value) -> None:
+    if isinstance(value, ParamRef):
+        if var.type != "entity":
+            raise ValueError(
+                f"action {action.name!r}: {kind}[{var.name!r}] is bool but refers to parameter {value.param!r}"
+            )
+        return
+    if var.type == "bool" and not isinstance(value, bool):
+        raise ValueError(f"action {action.name!r}: {kind}[{var.name!r}] must be true or false, not {value!r}")
+    if var.type == "entity" and not isinstance(value, str):
+        raise ValueError(f"action {action.name!r}: {kind}[{var.name!r}] must be an entity name, not {value!r}")
+

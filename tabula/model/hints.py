@@ -1,0 +1,124 @@
+"""Hints: what an utterance contributes to synthesis (DESIGN.md, "Hints").
+
+An argument of a hinted action is an entity name, a piece of speech, or a :class:`Hole` the
+synthesizer fills from the world. Arguments are positional, aligned with the action's parameters.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, Union
+
+from pydantic import Field
+
+from tabula.model.domain import Domain, Frozen
+
+__all__ = ["Hole", "Speech", "Argument", "ActionCall", "CommandHint", "Clause", "Hints"]
+
+
+class Hole(Frozen):
+    """An argument left out ("put them away"): any entity of ``category`` may fill it."""
+
+    kind: Literal["hole"] = "hole"
+    category: str
+
+
+class Speech(Frozen):
+    """Verbatim speech taken from the utterance ("say hello" -> ``Speech(text="hello")``)."""
+
+    kind: Literal["speech"] = "speech"
+    text: str
+
+
+Argument = Union[Hole, Speech, str]
+"""An argument of a hinted action: a hole, speech, or an entity name."""
+
+
+class ActionCall(Frozen):
+    """An action with (possibly partial) arguments, one per parameter of its schema."""
+
+    action: str
+    args: tuple[Argument, ...] = ()
+
+    @property
+    def holes(self) -> tuple[int, ...]:
+        return tuple(i for i, a in enumerate(self.args) if isinstance(a, Hole))
+
+    def describe(self) -> str:
+        """Readable form: ``put(groceries, _)``."""
+
+        def show(a: Argument) -> str:
+            if isinstance(a, Hole):
+                return "_"
+            if isinstance(a, Speech):
+                return repr(a.text)
+            return a
+
+        return f"{self.action}({', '.join(show(a) for a in self.args)})"
+
+    def as_json(self, domain: Domain) -> dict:
+        """``{"action": NAME, "args": {PARAM: VALUE|null}}``: null is a hole, speech is its text."""
+        schema = domain.action(self.action)
+
+        def value(a: Argument) -> str | None:
+            if isinstance(a, Hole):
+                return None
+            if isinstance(a, Speech):
+                return a.text
+            return a
+
+        return {"action": self.action, "args": {p.name: value(a) for p, a in zip(schema.params, self.args)}}
+
+
+class CommandHint(Frozen):
+    """A core command: one of ``alternatives`` must occur in the trace (in hint order)."""
+
+    alternatives: tuple[ActionCall, ...] = Field(min_length=1)
+
+
+class Clause(Frozen):
+    """One clause of an utterance and what it contributes."""
+
+    text: str
+    kind: Literal["command", "event"]
+    commands: tuple[CommandHint, ...] = ()
+    detached: tuple[str, ...] = ()
+    trigger: ActionCall | None = None
+
+
+class Hints(Frozen):
+    """The parse of one utterance: its clauses in order."""
+
+    clauses: tuple[Clause, ...] = ()
+
+    @property
+    def commands(self) -> tuple[CommandHint, ...]:
+        """Core commands of the command clauses, in utterance order."""
+        return tuple(c for clause in self.clauses if clause.kind == "command" for c in clause.commands)
+
+    @property
+    def detached(self) -> tuple[str, ...]:
+        """Detached entities of all clauses (event clauses included), first occurrence first."""
+        return tuple(dict.fromkeys(e for clause in self.clauses for e in clause.detached))
+
+    @property
+    def trigger(self) -> ActionCall | None:
+        """The trigger of the first event clause that has one: the recording's branch condition."""
+        for clause in self.clauses:
+            if clause.kind == "event" and clause.trigger is not None:
+                return clause.trigger
+        return None
+
+    def as_json(self, domain: Domain) -> dict:
+        """The documented JSON form printed by ``tabula parse --format json``."""
+        return {
+            "clauses": [
+                {
+                    "text": c.text,
+                    "kind": c.kind,
+                    "commands": [{"alternatives": [a.as_json(domain) for a in h.alternatives]} for h in c.commands],
+                    "detached": list(c.detached),
+                    **({"trigger": c.trigger.as_json(domain)} if c.trigger else {}),
+                }
+                for c in self.clauses
+            ]
+        }

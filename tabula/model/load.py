@@ -1,0 +1,339 @@
+"""Reading domains and cases from files: the boundary where raw JSON becomes validated models.
+
+Two case formats are read, detected automatically:
+
+* the original system's test-case format (``world.regions`` as a dict, ``nl``, ``trajectories``,
+  ``penalties`` with ``PENALTY_*`` keys, ``domain_name``), read exactly as the reference suite has it;
+* Tabula's own format, ``"format": "tabula-case/1"`` (documented in ``docs/formats.md``).
+
+Every failure is an :class:`~tabula.errors.InputError` naming the field and the value.
+"""
+
+from __future__ import annotations
+
+import json
+from importlib import resources
+from pathlib import Path
+from typing import Any, Callable, TypeVar
+
+from pydantic import BaseModel, ValidationError
+
+from tabula.errors import CaseFormatError, DomainError, InputError, SketchError, WorldError
+from tabula.model.case import Case, MapRef, Penalties, PolylineSketch, Recording, RegionSketch, SketchPoint
+from tabula.model.domain import Domain
+from tabula.model.world import Region, World, WorldObject
+
+__all__ = [
+    "NATIVE_FORMAT",
+    "DOMAIN_ALIASES",
+    "available_domains",
+    "load_domain",
+    "load_case",
+    "parse_case",
+    "read_json",
+]
+
+NATIVE_FORMAT = "tabula-case/1"
+
+DOMAIN_ALIASES = {"default_domain": "home", "office_domain": "office"}
+"""Domain names of the original suite and the Tabula domains they resolve to."""
+
+LEGACY_PENALTIES = {
+    "PENALTY_CREATION": "creation",
+    "PENALTY_DUPLICATE_CREATION": "duplicate_creation",
+    "PENALTY_NEW_ACTION": "new_action",
+    "PENALTY_EMPTY_WAYPOINT": "empty_waypoint",
+}
+
+M = TypeVar("M", bound=BaseModel)
+
+
+class _Object(dict):
+    """A JSON object that remembers keys given more than once (json keeps only the last)."""
+
+    duplicates: tuple[str, ...] = ()
+
+
+def _object_pairs(pairs: list[tuple[str, Any]]) -> _Object:
+    obj = _Object(pairs)
+    keys = [k for k, _ in pairs]
+    obj.duplicates = tuple(dict.fromkeys(k for k in keys if keys.count(k) > 1))
+    return obj
+
+
+def read_json(path: str | Path, field: str = "file") -> Any:
+    """Parse a JSON file; a missing file or bad JSON is an InputError with line and column."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError(field, str(path), "no such file") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
+        raise InputError(field, str(path), f"cannot read: {exc.__class__.__name__}") from None
+    return parse_json_text(text, str(path), field)
+
+
+def parse_json_text(text: str, source: str, field: str = "file") -> Any:
+    try:
+        return json.loads(text, object_pairs_hook=_object_pairs)
+    except json.JSONDecodeError as exc:
+        raise CaseFormatError(
+            field, source, f"not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}"
+        ) from None
+
+
+def _check_duplicates(value: Any, path: str) -> None:
+    if isinstance(value, _Object):
+        if value.duplicates:
+            raise CaseFormatError(path or "(top level)", value.duplicates[0], "key given more than once")
+        for k, v in value.items():
+            _check_duplicates(v, f"{path}.{k}" if path else k)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            _check_duplicates(v, f"{path}[{i}]")
+
+
+def _build(model: Callable[..., M], field: str, error: type[InputError] = InputError, **kwargs: Any) -> M:
+    """Construct a model; a validation failure becomes one InputError naming the first bad field."""
+    try:
+        return model(**kwargs)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        loc = ".".join(str(x) for x in first["loc"])
+        where = f"{field}.{loc}" if loc and field else (loc or field)
+        msg = first["msg"]
+        if msg.startswith("Value error, "):
+            msg = msg[len("Value error, ") :]
+        raise error(where, first.get("input"), msg) from None
+
+
+# ---------------------------------------------------------------- domains
+
+
+def available_domains() -> tuple[str, ...]:
+    """Names of the domains shipped with Tabula."""
+    files = resources.files("tabula.domains")
+    return tuple(sorted(f.name[:-5] for f in files.iterdir() if f.name.endswith(".json") and "schema" not in f.name))
+
+
+def load_domain(name: str, base_dir: Path | None = None) -> Domain:
+    """A shipped domain by name (original-suite names accepted), or a domain file by path.
+
+    >>> load_domain("default_domain").name
+    'home'
+    """
+    name = DOMAIN_ALIASES.get(name, name)
+    if name.endswith(".json"):
+        path = Path(name) if base_dir is None or Path(name).is_absolute() else base_dir / name
+        return _domain_from_data(read_json(path, "domain"), str(path), base_dir=path.parent)
+    resource = resources.files("tabula.domains") / f"{name}.json"
+    if not resource.is_file():
+        raise DomainError("domain", name, f"unknown domain; known: {', '.join(available_domains())}")
+    return _domain_from_data(parse_json_text(resource.read_text(encoding="utf-8"), name, "domain"), name)
+
+
+def _domain_from_data(data: Any, source: str, base_dir: Path | None = None) -> Domain:
+    if not isinstance(data, dict):
+        raise DomainError("domain", source, "a domain file must hold a JSON object")
+    _check_duplicates(data, "domain")
+    data = dict(data)
+    parent = data.pop("extends", None)
+    if parent is not None:
+        base = load_domain(parent, base_dir)
+        data.setdefault("state", [v.model_dump() for v in base.state])
+        data.setdefault("actions", [a.model_dump(mode="json") for a in base.actions])
+        data.setdefault("catalog", [e.model_dump() for e in base.catalog])
+        data.pop("$schema", None)
+    data.pop("$schema", None)
+    return _build(Domain, "domain", DomainError, **data)
+
+
+# ---------------------------------------------------------------- cases
+
+
+def load_case(path: str | Path) -> Case:
+    """Read a case file in either format (detected from its fields)."""
+    p = Path(path)
+    data = read_json(p, "case")
+    return parse_case(data, name=p.stem, base_dir=p.parent)
+
+
+def parse_case(data: Any, name: str = "case", base_dir: Path | None = None) -> Case:
+    """Build a :class:`Case` from parsed JSON in either format."""
+    if not isinstance(data, dict):
+        raise CaseFormatError("case", type(data).__name__, "a case must be a JSON object")
+    if data.get("format") == NATIVE_FORMAT:
+        return _native_case(data, name, base_dir)
+    if "format" in data:
+        raise CaseFormatError("format", data["format"], f"unknown case format; expected {NATIVE_FORMAT!r}")
+    if "nl" in data or "trajectories" in data:
+        return _legacy_case(data, name)
+    raise CaseFormatError(
+        "case", sorted(data)[:6], f"neither a {NATIVE_FORMAT} case nor an original-suite case (nl, trajectories)"
+    )
+
+
+def _require(data: dict, field: str, kind: type | tuple[type, ...], where: str = "") -> Any:
+    full = f"{where}.{field}" if where else field
+    if field not in data:
+        raise CaseFormatError(full, None, "missing field")
+    value = data[field]
+    if not isinstance(value, kind):
+        names = kind.__name__ if isinstance(kind, type) else " or ".join(k.__name__ for k in kind)
+        raise CaseFormatError(full, value, f"must be {_json_kind(names)}")
+    return value
+
+
+def _json_kind(python: str) -> str:
+    return {"dict": "an object", "list": "a list", "str": "a string", "int": "an integer"}.get(python, python)
+
+
+def _legacy_case(data: dict, name: str) -> Case:
+    _check_duplicates({k: v for k, v in data.items() if k != "world"}, "")
+    world_data = _require(data, "world", dict)
+    regions_data = _require(world_data, "regions", dict, "world")
+    if isinstance(regions_data, _Object) and regions_data.duplicates:
+        raise WorldError("world.regions", regions_data.duplicates[0], "duplicate region name")
+    regions = []
+    for key, region in regions_data.items():
+        where = f"world.regions.{key}"
+        if not isinstance(region, dict):
+            raise CaseFormatError(where, region, "must be an object")
+        _check_duplicates(region, where)
+        objects = tuple(_legacy_object(o, f"{where}.objects[{i}]") for i, o in enumerate(region.get("objects", [])))
+        regions.append(_build(Region, where, WorldError, name=region.get("name", key), objects=objects))
+    world = _build(World, "world", WorldError, regions=tuple(regions))
+
+    utterances = _require(data, "nl", list)
+    sketches = _require(data, "trajectories", list)
+    if len(utterances) != len(sketches):
+        raise CaseFormatError(
+            "trajectories", len(sketches), f"{len(sketches)} sketches for {len(utterances)} utterances in 'nl'"
+        )
+    if not utterances:
+        raise CaseFormatError("nl", [], "a case needs at least one recording")
+    recordings = []
+    for i, (utterance, sketch) in enumerate(zip(utterances, sketches)):
+        if not isinstance(utterance, str):
+            raise CaseFormatError(f"nl[{i}]", utterance, "must be a string")
+        recordings.append(Recording(utterance=utterance, sketch=_legacy_sketch(sketch, f"trajectories[{i}]")))
+
+    penalties_data = _require(data, "penalties", dict)
+    penalties = {}
+    for key, value in penalties_data.items():
+        if key not in LEGACY_PENALTIES:
+            raise CaseFormatError(f"penalties.{key}", value, f"unknown penalty; known: {', '.join(LEGACY_PENALTIES)}")
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise CaseFormatError(f"penalties.{key}", value, "must be a whole number")
+        if value < 0:
+            raise InputError(f"penalties.{key}", value, "penalty must not be negative")
+        penalties[LEGACY_PENALTIES[key]] = value
+    domain_name = _require(data, "domain_name", str)
+    domain = load_domain(domain_name) if domain_name else load_domain("home")
+    return _build(
+        Case, "", InputError, name=name, domain=domain, world=world, recordings=tuple(recordings),
+        penalties=Penalties(**penalties),
+    )
+
+
+def _legacy_object(obj: Any, where: str) -> WorldObject:
+    if not isinstance(obj, dict) or not isinstance(obj.get("name"), str):
+        raise CaseFormatError(where, obj, "an object needs a 'name' string")
+    children = tuple(_legacy_object(o, f"{where}.objects[{i}]") for i, o in enumerate(obj.get("objects", [])))
+    return _build(WorldObject, where, WorldError, name=obj["name"], objects=children)
+
+
+def _legacy_sketch(sketch: Any, where: str) -> RegionSketch:
+    if not isinstance(sketch, list):
+        raise CaseFormatError(where, sketch, "must be a list of moveTo commands")
+    if not sketch:
+        raise SketchError(where, [], "empty sketch: a sketch needs at least a start point")
+    points = []
+    for j, cmd in enumerate(sketch):
+        at = f"{where}[{j}]"
+        if not isinstance(cmd, dict):
+            raise CaseFormatError(at, cmd, "must be a moveTo command object")
+        if cmd.get("cmd") != "moveTo":
+            raise CaseFormatError(f"{at}.cmd", cmd.get("cmd"), "a sketch holds only moveTo commands")
+        try:
+            region = cmd["args"][0]["argval"]
+        except (KeyError, IndexError, TypeError):
+            raise CaseFormatError(f"{at}.args", cmd.get("args"), "missing args[0].argval (the region)") from None
+        if not isinstance(region, str) or not region:
+            raise SketchError(f"{at}.args[0].argval", region, "must be a region name")
+        wid = cmd.get("_id")
+        if wid is not None and (isinstance(wid, bool) or not isinstance(wid, int)):
+            raise CaseFormatError(f"{at}._id", wid, "must be an integer")
+        points.append(SketchPoint(region=region, waypoint_id=wid))
+    return RegionSketch(points=tuple(points))
+
+
+def _native_case(data: dict, name: str, base_dir: Path | None) -> Case:
+    _check_duplicates(data, "")
+    known = {"format", "name", "description", "domain", "world", "recordings", "penalties", "map"}
+    for key in data:
+        if key not in known:
+            raise CaseFormatError(key, data[key], f"unknown field; known: {', '.join(sorted(known))}")
+    domain = load_domain(_require(data, "domain", str), base_dir)
+    world_data = _require(data, "world", dict)
+    regions_data = _require(world_data, "regions", list, "world")
+    seen: set[str] = set()
+    regions = []
+    for i, region in enumerate(regions_data):
+        where = f"world.regions[{i}]"
+        if isinstance(region, str):
+            region = {"name": region}
+        if not isinstance(region, dict):
+            raise CaseFormatError(where, region, "must be an object or a region name")
+        if region.get("name") in seen:
+            raise WorldError(f"{where}.name", region.get("name"), "duplicate region name")
+        seen.add(region.get("name"))
+        region = dict(region)
+        region["objects"] = tuple(_native_object(o, f"{where}.objects[{j}]") for j, o in enumerate(region.get("objects", [])))
+        regions.append(_build(Region, where, WorldError, **region))
+    world = _build(World, "world", WorldError, regions=tuple(regions))
+    recordings_data = _require(data, "recordings", list)
+    if not recordings_data:
+        raise CaseFormatError("recordings", [], "a case needs at least one recording")
+    recordings = tuple(_native_recording(r, f"recordings[{i}]") for i, r in enumerate(recordings_data))
+    penalties = _build(Penalties, "penalties", InputError, **_require(data, "penalties", dict)) if "penalties" in data else Penalties()
+    map_ref = _build(MapRef, "map", InputError, **_require(data, "map", dict)) if "map" in data else None
+    return _build(
+        Case, "", InputError, name=data.get("name", name), domain=domain, world=world, recordings=recordings,
+        penalties=penalties, map=map_ref,
+    )
+
+
+def _native_object(obj: Any, where: str) -> WorldObject:
+    if isinstance(obj, str):
+        return _build(WorldObject, where, WorldError, name=obj)
+    if not isinstance(obj, dict):
+        raise CaseFormatError(where, obj, "must be an object or an object name")
+    obj = dict(obj)
+    obj["objects"] = tuple(_native_object(o, f"{where}.objects[{i}]") for i, o in enumerate(obj.get("objects", [])))
+    return _build(WorldObject, where, WorldError, **obj)
+
+
+def _native_recording(rec: Any, where: str) -> Recording:
+    if not isinstance(rec, dict):
+        raise CaseFormatError(where, rec, "must be an object with 'utterance' and 'sketch'")
+    utterance = rec.get("utterance", "")
+    if not isinstance(utterance, str):
+        raise CaseFormatError(f"{where}.utterance", utterance, "must be a string")
+    sketch = _require(rec, "sketch", (list, dict), where)
+    if isinstance(sketch, list):
+        if not sketch:
+            raise SketchError(f"{where}.sketch", [], "empty sketch: a sketch needs at least a start point")
+        for j, r in enumerate(sketch):
+            if not isinstance(r, str) or not r:
+                raise SketchError(f"{where}.sketch[{j}]", r, "must be a region name")
+        ids: dict[str, int] = {}
+        points = tuple(SketchPoint(region=r, waypoint_id=ids.setdefault(r, len(ids))) for r in sketch)
+        return Recording(utterance=utterance, sketch=RegionSketch(points=points))
+    polyline = _require(sketch, "polyline", list, f"{where}.sketch")
+    if not polyline:
+        raise SketchError(f"{where}.sketch.polyline", [], "empty sketch: a polyline needs at least one point")
+    return Recording(
+        utterance=utterance,
+        sketch=_build(PolylineSketch, f"{where}.sketch", SketchError, points=tuple(tuple(p) if isinstance(p, list) else p for p in polyline)),
+    )

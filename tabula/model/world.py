@@ -1,0 +1,164 @@
+"""World: labelled regions of a map and the objects they hold, nested (a car holds groceries)."""
+
+from __future__ import annotations
+
+from functools import cached_property
+from typing import Iterator, Literal
+
+from pydantic import Field, model_validator
+
+from tabula.model.domain import Frozen
+
+__all__ = ["WorldObject", "Region", "World", "Point"]
+
+Point = tuple[float, float]
+
+
+class WorldObject(Frozen):
+    """An object in the world; ``objects`` are the objects inside it.
+
+    ``placed_by`` says who put it there: the user (it counts for the duplicate-creation penalty)
+    or an earlier synthesis run that created it.
+    """
+
+    name: str = Field(min_length=1)
+    objects: tuple["WorldObject", ...] = ()
+    placed_by: Literal["user", "synthesis"] = "user"
+
+
+class Region(Frozen):
+    """A labelled region of the map. ``polygon`` (map metres) is optional; ``avoid`` marks a no-go zone."""
+
+    name: str = Field(min_length=1)
+    objects: tuple[WorldObject, ...] = ()
+    polygon: tuple[Point, ...] | None = None
+    avoid: bool = False
+
+
+class World(Frozen):
+    """The world database: regions in order, each with its nested objects.
+
+    Every name (region or object) is unique, so a name identifies one place.
+
+    >>> w = World(regions=(Region(name="garage", objects=(WorldObject(name="car",
+    ...     objects=(WorldObject(name="groceries"),)),)),))
+    >>> w.is_inside("groceries", "garage"), w.container_of("groceries")
+    (True, 'car')
+    """
+
+    regions: tuple[Region, ...] = ()
+
+    @model_validator(mode="after")
+    def _unique_names(self) -> "World":
+        seen: set[str] = set()
+        for name, _ in self._walk():
+            if name in seen:
+                raise ValueError(f"duplicate name {name!r} in the world")
+            seen.add(name)
+        return self
+
+    def _walk(self) -> Iterator[tuple[str, str | None]]:
+        """(name, container) for every region and object, depth first, in document order."""
+
+        def objects(container: str, objs: tuple[WorldObject, ...]) -> Iterator[tuple[str, str | None]]:
+            for o in objs:
+                yield o.name, container
+                yield from objects(o.name, o.objects)
+
+        for r in self.regions:
+            yield r.name, None
+            yield from objects(r.name, r.objects)
+
+    @cached_property
+    def _containers(self) -> dict[str, str | None]:
+        return dict(self._walk())
+
+    @cached_property
+    def _objects(self) -> dict[str, WorldObject]:
+        found: dict[str, WorldObject] = {}
+
+        def visit(objs: tuple[WorldObject, ...]) -> None:
+            for o in objs:
+                found[o.name] = o
+                visit(o.objects)
+
+        for r in self.regions:
+            visit(r.objects)
+        return found
+
+    @cached_property
+    def region_names(self) -> tuple[str, ...]:
+        return tuple(r.name for r in self.regions)
+
+    @cached_property
+    def names(self) -> tuple[str, ...]:
+        """Every region and object name, in document order."""
+        return tuple(self._containers)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._containers
+
+    def is_region(self, name: str) -> bool:
+        return name in self._containers and self._containers[name] is None
+
+    def region(self, name: str) -> Region:
+        for r in self.regions:
+            if r.name == name:
+                return r
+        raise KeyError(name)
+
+    def container_of(self, name: str) -> str | None:
+        """The region or object directly holding ``name`` (None for a region)."""
+        return self._containers[name]
+
+    def is_inside(self, inner: str, outer: str) -> bool:
+        """True when ``inner`` is (transitively) inside ``outer``; a place is not inside itself."""
+        current = self._containers.get(inner)
+        while current is not None:
+            if current == outer:
+                return True
+            current = self._containers.get(current)
+        return False
+
+    def region_of(self, name: str) -> str:
+        """The top-level region that holds ``name`` (itself, for a region)."""
+        current = name
+        while self._containers[current] is not None:
+            current = self._containers[current]  # type: ignore[assignment]
+        return current
+
+    def objects_inside(self, outer: str) -> tuple[str, ...]:
+        """Every object transitively inside ``outer``, in document order."""
+        return tuple(n for n in self.names if self.is_inside(n, outer))
+
+    def placed_by_user(self, name: str) -> bool:
+        obj = self._objects.get(name)
+        return obj is not None and obj.placed_by == "user"
+
+    def with_objects(self, created: tuple[tuple[str, str], ...]) -> "World":
+        """A new world with objects ``(name, container)`` added (names already present are skipped).
+
+        A container that is not in the world yet (a sketched region only the catalog knows)
+        becomes a new region at the end.
+        """
+        added: dict[str, list[str]] = {}
+        seen = set(self.names)
+        for name, container in created:
+            if name in seen:
+                continue
+            seen.add(name)
+            added.setdefault(container, []).append(name)
+        if not added:
+            return self
+
+        def grow(container: str, objs: tuple[WorldObject, ...]) -> tuple[WorldObject, ...]:
+            new = tuple(grow_object(o) for o in objs)
+            extra = tuple(WorldObject(name=n, placed_by="synthesis") for n in added.get(container, ()))
+            return new + extra
+
+        def grow_object(o: WorldObject) -> WorldObject:
+            return o.model_copy(update={"objects": grow(o.name, o.objects)})
+
+        regions = tuple(r.model_copy(update={"objects": grow(r.name, r.objects)}) for r in self.regions)
+        new_regions = tuple(Region(name=c, objects=grow(c, ())) for c in added if c not in self._containers)
+        return World(regions=regions + new_regions)

@@ -1,0 +1,1 @@
+"""Synthesis backends: astar (reference), cpsat, z3; see tabula.synthesis.registry."""

@@ -1,0 +1,358 @@
+"""A* reference backend: exact best-first search over trace prefixes.
+
+A node is a trace prefix. Its successors append one candidate action: a non-move action at
+the current visit, a move that starts a new first visit, a move back to a visited location
+(which closes the lasso: the rest of the trace is the forced replay of the cycle, simulated to
+the first visit after which rules 1-3 hold), or, for an attached recording, a move into a state
+an earlier recording already has.
+
+Nodes are ordered by ``(g + h, length, trace)``, where the trace compares action by action in
+the documented tie-breaking order (candidate indices are sorted in that order). ``h`` is an
+admissible lower bound (see :func:`heuristic`), so the first goal popped has minimum cost, then
+fewest actions, then the lexicographically smallest trace.
+
+Termination: first visits have distinct locations (a move back to one closes the lasso), so a
+trace has at most ``len(move_targets)`` first visits; within a visit, a configuration (robot state,
+progress, created objects) never repeats, so the tree is finite and an infeasible problem is
+proved infeasible. Cutting such a repeat drops actions that returned the visit to where it was
+and matched no hint; the trace without them is admissible, no dearer and shorter.
+"""
+
+from __future__ import annotations
+
+import heapq
+import time
+from dataclasses import dataclass
+
+from tabula.model.trace import Trace
+from tabula.synthesis.problem import Grounded, State, TraceProblem
+from tabula.synthesis.result import Cost, Stats, Status, SynthesisResult
+
+__all__ = ["AStarBackend", "heuristic"]
+
+
+@dataclass(frozen=True, slots=True)
+class Node:
+    """A trace prefix and everything its future depends on."""
+
+    trace: tuple[int, ...]
+    visits: tuple[tuple[str, int], ...]  # (location, position of its move in trace), first visits
+    state: State
+    wi: int  # waypoints matched
+    hk: int  # hints matched
+    det: int  # bitmask of detached entities covered
+    created: frozenset[tuple[str, str]]
+    g: int
+    has_action: bool  # the current visit has a non-move action
+    seen: frozenset  # configurations of the current visit
+    goal: bool = False
+    loop_start: int | None = None
+    rejoins: bool = False
+
+    @property
+    def location(self) -> str | None:
+        return self.visits[-1][0] if self.visits else None
+
+    def config(self) -> tuple:
+        return (self.state, self.wi, self.hk, self.det, self.created, self.has_action)
+
+
+class _Search:
+    """One A* run over one problem; holds the precomputed tables."""
+
+    def __init__(self, problem: TraceProblem, node_limit: int, time_limit: float) -> None:
+        self.p = problem
+        self.node_limit = node_limit
+        self.time_limit = time_limit
+        self.m = len(problem.waypoints)
+        self.k = len(problem.hints)
+        self.full = (1 << len(problem.detached)) - 1
+        self.covers = [
+            sum(1 << d for d, matches in enumerate(problem.detached_matches) if g.index in matches)
+            for g in problem.candidates
+        ]
+        self.na = problem.penalties.new_action
+        self.ew = problem.penalties.empty_waypoint
+        self.share = [
+            [bool(a & b) for b in problem.hint_matches] for a in problem.hint_matches
+        ]
+        self.free_hint = [any(problem.candidates[i].is_move for i in m) for m in problem.hint_matches]
+
+    # ---------------------------------------------------------- requirements
+
+    def met(self, wi: int, hk: int, det: int) -> bool:
+        return wi == self.m and hk == self.k and det == self.full
+
+    def progress(self, g: Grounded, wi: int, hk: int, det: int) -> tuple[int, int, int]:
+        """Greedy in-order matching of waypoints (moves) and hints, and detached coverage."""
+        p = self.p
+        if g.is_move and wi < self.m and g.index in p.waypoint_matches[wi]:
+            wi += 1
+        if hk < self.k and g.index in p.hint_matches[hk]:
+            hk += 1
+        return wi, hk, det | self.covers[g.index]
+
+    # ---------------------------------------------------------- expansion
+
+    def root(self) -> Node:
+        return Node(
+            trace=(), visits=(), state=self.p.initial_state, wi=0, hk=0, det=0,
+            created=frozenset(), g=0, has_action=False, seen=frozenset(),
+        )
+
+    def expand(self, node: Node):
+        """Successors of a non-goal node (goal versions included)."""
+        done = self.met(node.wi, node.hk, node.det)
+        if node.visits:
+            for g in self.p.non_moves:
+                child = self.act(node, g, done)
+                if child is not None:
+                    yield from self.with_goal(child)
+        if done:
+            return
+        visited = {loc for loc, _ in node.visits}
+        for g in self.p.moves:
+            if not self.p.enabled(g, node.state):
+                continue
+            target = g.action.args[0]
+            if target in visited:
+                goal = self.close_lasso(node, g)
+                if goal is not None:
+                    yield goal
+                continue
+            if target in self.p.rejoin:
+                goal = self.rejoin(node, g)
+                if goal is not None:
+                    yield goal
+            yield from self.with_goal(self.move(node, g))
+
+    def with_goal(self, child: Node):
+        """The child, and its goal version if it meets rules 1-3 (a goal ends the trace here)."""
+        if not self.met(child.wi, child.hk, child.det):
+            yield child
+            return
+        final = child.g + (0 if child.has_action else self.ew)
+        yield Node(**{**_fields(child), "g": final, "goal": True})
+        if not child.has_action and self.na < self.ew:
+            yield child  # an action may still be cheaper than leaving the visit empty
+
+    def act(self, node: Node, g: Grounded, done: bool) -> Node | None:
+        p = self.p
+        if not p.enabled(g, node.state):
+            return None
+        wi, hk, det = self.progress(g, node.wi, node.hk, node.det)
+        useless = not g.post and hk == node.hk and det == node.det and not self.may_match_later(g, node.hk)
+        if useless and (node.has_action or self.na >= self.ew):
+            return None
+        if done and node.has_action:
+            return None
+        new = tuple(c for c in p.creations(g, node.state, node.location) if c not in node.created)
+        cost = self.na + sum(p.creation_cost(name) for name, _ in new)
+        state = p.apply(g, node.state)
+        created = node.created | frozenset(new) if new else node.created
+        config = (state, wi, hk, det, created, True)
+        if config in node.seen:
+            return None
+        return Node(
+            trace=node.trace + (g.index,), visits=node.visits, state=state, wi=wi, hk=hk, det=det,
+            created=created, g=node.g + cost, has_action=True, seen=node.seen | {config},
+        )
+
+    def may_match_later(self, g: Grounded, hk: int) -> bool:
+        """Could this action match a hint after the next one (in a replay)?"""
+        return any(g.index in self.p.hint_matches[j] for j in range(hk + 1, self.k))
+
+    def closing_cost(self, node: Node) -> int:
+        return 0 if not node.visits or node.has_action else self.ew
+
+    def move(self, node: Node, g: Grounded) -> Node:
+        p = self.p
+        target = g.action.args[0]
+        cost = self.closing_cost(node)
+        created = node.created
+        if p.move_creates(target):
+            cost += p.creation_cost(target)
+            created = created | {(target, node.location or p.start)}
+        wi, hk, det = self.progress(g, node.wi, node.hk, node.det)
+        state = p.apply(g, node.state)
+        config = (state, wi, hk, det, created, False)
+        return Node(
+            trace=node.trace + (g.index,), visits=node.visits + ((target, len(node.trace)),), state=state,
+            wi=wi, hk=hk, det=det, created=created, g=node.g + cost, has_action=False, seen=frozenset({config}),
+        )
+
+    def rejoin(self, node: Node, g: Grounded) -> Node | None:
+        wi, hk, det = self.progress(g, node.wi, node.hk, node.det)
+        if not self.met(wi, hk, det):
+            return None
+        return Node(
+            trace=node.trace + (g.index,), visits=node.visits, state=self.p.apply(g, node.state), wi=wi, hk=hk,
+            det=det, created=node.created, g=node.g + self.closing_cost(node), has_action=False, seen=frozenset(),
+            goal=True, rejoins=True,
+        )
+
+    def close_lasso(self, node: Node, g: Grounded) -> Node | None:
+        """Move back to a visited location and replay the cycle until rules 1-3 hold (or never)."""
+        p = self.p
+        k = next(i for i, (loc, _) in enumerate(node.visits) if loc == g.action.args[0])
+        cycle = node.trace[node.visits[k][1] :]
+        state, wi, hk, det = node.state, node.wi, node.hk, node.det
+        replayed: list[int] = []
+        rounds = (self.m - wi) + (self.k - hk) + bin(self.full & ~det).count("1") + 2
+        for _ in range(rounds):
+            for pos, index in enumerate(cycle):
+                step = p.candidates[index]
+                if not p.enabled(step, state):
+                    return None
+                state = p.apply(step, state)
+                wi, hk, det = self.progress(step, wi, hk, det)
+                replayed.append(index)
+                visit_ends = pos + 1 == len(cycle) or p.candidates[cycle[pos + 1]].is_move
+                if visit_ends and self.met(wi, hk, det):
+                    return Node(
+                        trace=node.trace + tuple(replayed), visits=node.visits, state=state, wi=wi, hk=hk,
+                        det=det, created=node.created, g=node.g + self.closing_cost(node), has_action=False,
+                        seen=frozenset(), goal=True, loop_start=k,
+                    )
+        return None
+
+    # ---------------------------------------------------------- heuristic
+
+    def heuristic(self, node: Node) -> int:
+        """Admissible lower bound on the cost still to pay (see module docstring)."""
+        if node.goal:
+            return 0
+        visited = [loc for loc, _ in node.visits]
+        new_visits = self.unreached_waypoints(node.wi, visited)
+        if self.p.rejoin and new_visits:
+            new_visits -= 1
+        if node.visits and not node.has_action:
+            new_visits += 1
+        actions = self.unmatched_hint_lower_bound(node)
+        spread = self.na * actions + self.ew * max(0, new_visits - actions)
+        filled = self.na * max(actions, new_visits)
+        return min(spread, filled)
+
+    def unreached_waypoints(self, wi: int, visited: list[str]) -> int:
+        """Distinct remaining waypoints no visited location matches: each needs a new first visit."""
+        p = self.p
+        remaining = {
+            w for w in p.waypoints[wi:] if not any(p.matches_waypoint(loc, w) for loc in visited)
+        }
+        if any(p.world.is_inside(a, b) for a in remaining for b in remaining if a in p.world):
+            return 1 if remaining else 0
+        return len(remaining)
+
+    def unmatched_hint_lower_bound(self, node: Node) -> int:
+        """Size of a set of remaining hints that no trace action matches and that share no candidate."""
+        present = set(node.trace)
+        chosen: list[int] = []
+        for j in range(node.hk, self.k):
+            if self.free_hint[j] or present & self.p.hint_matches[j]:
+                continue
+            if all(not self.share[j][c] for c in chosen):
+                chosen.append(j)
+        return len(chosen)
+
+    # ---------------------------------------------------------- main loop
+
+    def run(self) -> SynthesisResult:
+        started = time.perf_counter()
+        reason = self.precheck()
+        if reason:
+            return self.result(Status.infeasible, None, started, 0, reason)
+        counter = 0
+        root = self.root()
+        frontier = [(self.heuristic(root), 0, (), counter, root)]
+        best_goal: Node | None = None
+        furthest = root
+        expanded = 0
+        while frontier:
+            _, _, _, _, node = heapq.heappop(frontier)
+            if node.goal:
+                return self.result(Status.optimal, node, started, expanded)
+            expanded += 1
+            if expanded > self.node_limit or (expanded % 512 == 0 and time.perf_counter() - started > self.time_limit):
+                status = Status.timeout
+                return self.result(status, best_goal, started, expanded, "search limit reached")
+            if _progress(node) > _progress(furthest):
+                furthest = node
+            for child in self.expand(node):
+                counter += 1
+                f = child.g + self.heuristic(child)
+                if child.goal and (best_goal is None or (child.g, len(child.trace), child.trace) < (best_goal.g, len(best_goal.trace), best_goal.trace)):
+                    best_goal = child
+                heapq.heappush(frontier, (f, len(child.trace), child.trace, counter, child))
+        return self.result(Status.infeasible, None, started, expanded, self.explain(furthest))
+
+    def precheck(self) -> str | None:
+        """Requirements no candidate action can ever meet, found before searching."""
+        p = self.p
+        for j, (hint, matches) in enumerate(zip(p.hints, p.hint_matches)):
+            if not matches:
+                alts = " or ".join(a.describe() for a in hint.alternatives)
+                return f"core command {j + 1} ({alts}) matches no action the robot can take in this world"
+        for e, matches in zip(p.detached, p.detached_matches):
+            if not matches:
+                return f"the entity {e!r} named in the utterance is not an argument of any action the robot can take"
+        return None
+
+    def explain(self, node: Node) -> str:
+        """Which requirement the most advanced prefix could not meet."""
+        p = self.p
+        if node.wi < self.m:
+            return f"waypoint {node.wi + 1} ({p.waypoints[node.wi]!r}) cannot be reached with every earlier requirement met"
+        if node.hk < self.k:
+            alts = " or ".join(a.describe() for a in p.hints[node.hk].alternatives)
+            return f"core command {node.hk + 1} ({alts}): no reachable state meets its preconditions"
+        missing = [e for d, e in enumerate(p.detached) if not node.det >> d & 1]
+        return f"the entity {missing[0]!r} cannot be used with every other requirement met"
+
+    def result(self, status: Status, node: Node | None, started: float, expanded: int, reason: str | None = None) -> SynthesisResult:
+        stats = Stats(backend="astar", seconds=time.perf_counter() - started, nodes=expanded)
+        if node is None:
+            return SynthesisResult(status=status, reason=reason, stats=stats)
+        trace = decode(self.p, node)
+        from tabula.synthesis.checker import evaluate
+
+        report = evaluate(self.p, trace)
+        return SynthesisResult(
+            status=status, trace=trace, cost=report.cost, created=report.created, stats=stats,
+            reason=None if status is Status.optimal else reason,
+        )
+
+
+def _fields(node: Node) -> dict:
+    return {name: getattr(node, name) for name in Node.__dataclass_fields__}
+
+
+def _progress(node: Node) -> int:
+    return node.wi + node.hk + bin(node.det).count("1")
+
+
+def decode(problem: TraceProblem, node: Node) -> Trace:
+    """The trace of a goal node."""
+    return Trace(
+        actions=tuple(problem.candidates[i].action for i in node.trace),
+        first_visits=len(node.visits),
+        loop_start=node.loop_start,
+        rejoins=node.rejoins,
+    )
+
+
+def heuristic(problem: TraceProblem, node: Node) -> int:
+    """The admissible heuristic of a node (exposed for tests)."""
+    return _Search(problem, 1, 1.0).heuristic(node)
+
+
+class AStarBackend:
+    """Exact reference search. Limits end in status ``timeout`` with the best trace found, never a hang."""
+
+    name = "astar"
+
+    def __init__(self, node_limit: int = 2_000_000, time_limit: float = 60.0) -> None:
+        self.node_limit = node_limit
+        self.time_limit = time_limit
+
+    def solve(self, problem: TraceProblem, *, time_limit: float | None = None) -> SynthesisResult:
+        return _Search(problem, self.node_limit, time_limit or self.time_limit).run()
