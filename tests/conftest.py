@@ -118,7 +118,8 @@ class BadInput:
     """One kind of bad input: how to make it, and what the library must say about it.
 
     ``field`` is the exact field, or a compiled regex the field must fully match; ``value`` the exact
-    offending value (a :class:`FromPath` computes it from the case file's path); ``message`` a substring of the message.
+    offending value (a :class:`FromPath` computes it from the case file's path); ``message`` a substring of
+    the message; ``files`` other files to write next to the case (name -> content maker).
     """
 
     id: str
@@ -197,15 +198,26 @@ def _native_with_domain(data: dict) -> None:
     data["domain"] = "broken.json"
 
 
-_KNOWN_BUG_VALUE = pytest.mark.xfail(
+def _duplicate_legacy_world_key(data: dict) -> str:
+    """``regions`` twice in the legacy ``world`` object (json.loads would silently keep the last)."""
+    data["world"]["DUPLICATE-KEY"] = {"attic": {"name": "attic", "objects": []}}
+    return json.dumps(data, indent=2).replace('"DUPLICATE-KEY"', '"regions"')
+
+
+_KNOWN_BUG_POLYLINE_FIELD = pytest.mark.xfail(
     strict=True,
-    reason="BUG tabula/model/load.py _build: an error raised by a model_validator has an empty loc, so the "
-    "InputError's value is the whole input dict (and the CLI line repeats it) instead of the offending name",
+    reason="BUG tabula/model/load.py _native_recording: a bad polyline point is reported under the model's field "
+    "name 'points' (recordings[0].sketch.points[1][1]), not the file's key 'polyline'",
 )
-_KNOWN_BUG_EXTRA = pytest.mark.xfail(
+_KNOWN_BUG_POLYLINE_EXTRA = pytest.mark.xfail(
     strict=True,
-    reason="BUG tabula/model/load.py _native_case/_native_recording: unknown keys in a recording or in 'world' "
-    "are silently ignored (only top-level and model-built entries reject them)",
+    reason="BUG tabula/model/load.py _native_recording: unknown keys next to 'polyline' in a sketch object are "
+    "silently ignored",
+)
+_KNOWN_BUG_LEGACY_WORLD_KEYS = pytest.mark.xfail(
+    strict=True,
+    reason="BUG tabula/model/load.py _legacy_case: a key given twice in the original suite's 'world' object is not "
+    "rejected (the 'world' object itself is never checked for duplicate keys; the last 'regions' wins)",
 )
 
 BAD_INPUTS: list = [
@@ -240,7 +252,8 @@ BAD_INPUTS: list = [
              SketchError, re.compile(r"(recordings\[0\]\.sketch|trajectories\[0\])\[1\].*"), "attic", "unknown region"),
     BadInput("legacy-unknown-attach-point", "T10_groceries_extra_exit_condition",
              _set("trajectories.1.0.args.0.argval", "nowhere"),
-             SketchError, re.compile(r"(recordings\[1\]\.sketch|trajectories\[1\])\[0\].*"), "nowhere", "unknown region"),
+             SketchError, re.compile(r"(recordings\[1\]\.sketch|trajectories\[1\])\[0\].*"), "nowhere",
+             "unknown region"),
     BadInput("native-unknown-region", "example:groceries", _set("recordings.0.sketch", ["home base", "attic"]),
              SketchError, "recordings[0].sketch[1]", "attic", "unknown region"),
     BadInput("native-unknown-entity", "example:groceries",
@@ -259,7 +272,7 @@ BAD_INPUTS: list = [
     BadInput("legacy-negative-penalty-last", "T1_groceries", _set("penalties.PENALTY_EMPTY_WAYPOINT", -3),
              InputError, "penalties.PENALTY_EMPTY_WAYPOINT", -3),
     BadInput("native-negative-penalty", "example:groceries", _set("penalties.new_action", -2),
-             InputError, "penalties.new_action", -2),
+             InputError, "penalties.new_action", -2, "penalty must not be negative"),
     BadInput("legacy-unknown-penalty", "T1_groceries", _set("penalties.PENALTY_SPEED", 1),
              CaseFormatError, "penalties.PENALTY_SPEED", 1, "unknown penalty"),
     # -- utterances and sketches of different counts
@@ -287,33 +300,37 @@ BAD_INPUTS: list = [
     BadInput("native-duplicate-region-shorthand", "example:groceries",
              lambda d: d["world"]["regions"].append("kitchen"),
              WorldError, "world.regions[5].name", "kitchen", "duplicate region"),
+    BadInput("legacy-duplicate-object", "T1_groceries",
+             lambda d: d["world"]["regions"]["kitchen"]["objects"].append({"name": "car", "objects": []}),
+             WorldError, "world.regions", "car", "duplicate name in the world"),
+    BadInput("native-duplicate-object", "example:groceries",
+             lambda d: d["world"]["regions"][2]["objects"].append("groceries"),
+             WorldError, "world.regions", "groceries", "duplicate name in the world"),
+    BadInput("native-region-named-like-object", "example:groceries",
+             lambda d: d["world"]["regions"].append("car"),
+             WorldError, "world.regions", "car", "duplicate name in the world"),
+    BadInput("native-nested-duplicate-object", "example:groceries",
+             lambda d: d["world"]["regions"][2]["objects"].append({"name": "box", "objects": ["box"]}),
+             WorldError, "world.regions", "box", "duplicate name in the world"),
     pytest.param(
-        BadInput("legacy-duplicate-object", "T1_groceries",
-                 lambda d: d["world"]["regions"]["kitchen"]["objects"].append({"name": "car", "objects": []}),
-                 WorldError, re.compile(r"world.*"), "car", "duplicate"),
-        marks=_KNOWN_BUG_VALUE, id="legacy-duplicate-object"),
-    pytest.param(
-        BadInput("native-duplicate-object", "example:groceries",
-                 lambda d: d["world"]["regions"][2]["objects"].append("groceries"),
-                 WorldError, re.compile(r"world.*"), "groceries", "duplicate"),
-        marks=_KNOWN_BUG_VALUE, id="native-duplicate-object"),
-    pytest.param(
-        BadInput("native-region-named-like-object", "example:groceries",
-                 lambda d: d["world"]["regions"].append("car"),
-                 WorldError, re.compile(r"world.*"), "car", "duplicate"),
-        marks=_KNOWN_BUG_VALUE, id="native-region-named-like-object"),
+        BadInput("legacy-duplicate-world-key", "T1_groceries", _duplicate_legacy_world_key,
+                 CaseFormatError, "world", "regions", "key given more than once"),
+        marks=_KNOWN_BUG_LEGACY_WORLD_KEYS, id="legacy-duplicate-world-key"),
     # -- inconsistent domain files (a native case names a domain file written next to it)
-    pytest.param(
-        BadInput("domain-undefined-state-variable", "example:groceries", _native_with_domain,
-                 DomainError, re.compile(r"domain.*preconditions.*"), "holding", "undefined state variable",
-                 files={"broken.json": _bad_domain(lambda d: _action("grab", d)["preconditions"].update(holding=True))}),
-        marks=_KNOWN_BUG_VALUE, id="domain-undefined-state-variable"),
-    pytest.param(
-        BadInput("domain-paramref-to-missing-parameter", "example:groceries", _native_with_domain,
-                 DomainError, re.compile(r"domain.*actions.*"), "thing", "unknown parameter",
-                 files={"broken.json": _bad_domain(
-                     lambda d: _action("put", d)["preconditions"].update(carryingItem={"param": "thing"}))}),
-        marks=_KNOWN_BUG_VALUE, id="domain-paramref-to-missing-parameter"),
+    BadInput("domain-undefined-state-variable", "example:groceries", _native_with_domain,
+             DomainError, "domain.actions[grab].preconditions", "holding", "undefined state variable",
+             files={"broken.json": _bad_domain(lambda d: _action("grab", d)["preconditions"].update(holding=True))}),
+    BadInput("domain-paramref-to-missing-parameter", "example:groceries", _native_with_domain,
+             DomainError, "domain.actions[put].preconditions.carryingItem", "thing",
+             "refers to an unknown parameter of put",
+             files={"broken.json": _bad_domain(
+                 lambda d: _action("put", d)["preconditions"].update(carryingItem={"param": "thing"}))}),
+    BadInput("domain-duplicate-catalog-entry", "example:groceries", _native_with_domain,
+             DomainError, "domain.catalog", "kitchen", "duplicate name",
+             files={"broken.json": _bad_domain(lambda d: d["catalog"].append({"name": "kitchen", "categories": ["room"]}))}),
+    BadInput("domain-missing-state", "example:groceries", _native_with_domain,
+             DomainError, "domain.state", None, "missing field",
+             files={"broken.json": _bad_domain(lambda d: d.pop("state"))}),
     BadInput("domain-unknown-parent", "example:groceries", _native_with_domain,
              DomainError, "domain", "atlantis", "unknown domain",
              files={"broken.json": lambda: {"name": "broken", "extends": "atlantis"}}),
@@ -321,7 +338,7 @@ BAD_INPUTS: list = [
              DomainError, "domain.colour", "blue", "Extra inputs",
              files={"broken.json": lambda: {"name": "broken", "extends": "home", "colour": "blue"}}),
     BadInput("domain-bad-state-type", "example:groceries", _native_with_domain,
-             DomainError, "domain.state.0.type", "int",
+             DomainError, "domain.state[0].type", "int", "Input should be 'bool' or 'entity'",
              files={"broken.json": _bad_domain(lambda d: d["state"][0].update(type="int"))}),
     # -- unknown fields and formats (native)
     BadInput("native-unknown-field", "example:groceries", _set("colour", "red"),
@@ -331,22 +348,34 @@ BAD_INPUTS: list = [
     BadInput("native-unknown-object-field", "example:groceries", _set("world.regions.1.objects.0.colour", "red"),
              WorldError, "world.regions[1].objects[0].colour", "red", "Extra inputs"),
     BadInput("native-unknown-penalty", "example:groceries", _set("penalties.speed", 3),
-             InputError, "penalties.speed", 3, "Extra inputs"),
+             CaseFormatError, "penalties.speed", 3,
+             "unknown penalty; known: creation, duplicate_creation, new_action, empty_waypoint"),
+    BadInput("native-unknown-map-field", "example:groceries",
+             _set("map", {"image": "map.pgm", "resolution": 0.05, "colour": "red"}),
+             InputError, "map.colour", "red", "Extra inputs"),
+    BadInput("native-unknown-recording-field", "example:groceries", _set("recordings.0.speaker", "me"),
+             CaseFormatError, "recordings[0].speaker", "me", "unknown field; known: sketch, utterance"),
+    BadInput("native-unknown-world-field", "example:groceries", _set("world.doors", []),
+             CaseFormatError, "world.doors", [], "unknown field; known: regions"),
     pytest.param(
-        BadInput("native-unknown-recording-field", "example:groceries", _set("recordings.0.speaker", "me"),
-                 CaseFormatError, re.compile(r"recordings\[0\]\.speaker"), "me"),
-        marks=_KNOWN_BUG_EXTRA, id="native-unknown-recording-field"),
-    pytest.param(
-        BadInput("native-unknown-world-field", "example:groceries", _set("world.doors", []),
-                 CaseFormatError, re.compile(r"world\.doors"), []),
-        marks=_KNOWN_BUG_EXTRA, id="native-unknown-world-field"),
+        BadInput("native-unknown-polyline-field", "example:groceries",
+                 _set("recordings.0.sketch", {"polyline": [[0, 0]], "kind": "regions"}),
+                 CaseFormatError, "recordings[0].sketch.kind", "regions", "unknown field"),
+        marks=_KNOWN_BUG_POLYLINE_EXTRA, id="native-unknown-polyline-field"),
     BadInput("unknown-format", "example:groceries", _set("format", "tabula-case/9"),
              CaseFormatError, "format", "tabula-case/9", "unknown case format"),
     BadInput("neither-format", "example:groceries", lambda d: {"regions": [], "utterances": []},
              CaseFormatError, "case", ["regions", "utterances"], "neither"),
-    BadInput("native-bad-polyline-point", "example:groceries",
-             _set("recordings.0.sketch", {"polyline": [[0, 0], [1]]}),
-             SketchError, re.compile(r"recordings\[0\]\.sketch.*"), (1,)),
+    pytest.param(
+        BadInput("native-bad-polyline-point", "example:groceries",
+                 _set("recordings.0.sketch", {"polyline": [[0, 0], [1]]}),
+                 SketchError, "recordings[0].sketch.polyline[1][1]", None, "missing field"),
+        marks=_KNOWN_BUG_POLYLINE_FIELD, id="native-bad-polyline-point"),
+    pytest.param(
+        BadInput("native-polyline-point-not-a-number", "example:groceries",
+                 _set("recordings.0.sketch", {"polyline": [[0, 0], ["a", 1]]}),
+                 SketchError, "recordings[0].sketch.polyline[1][0]", "a", "valid number"),
+        marks=_KNOWN_BUG_POLYLINE_FIELD, id="native-polyline-point-not-a-number"),
 ]
 
 

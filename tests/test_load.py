@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from conftest import EXAMPLES, EXAMPLES_DIR, REFERENCE, REFERENCE_CASES, REPO, SHIPPED_DOMAINS
-from tabula.errors import CaseFormatError, DomainError, InputError, SketchError, TabulaError
+from tabula.errors import CaseFormatError, DomainError, InputError, TabulaError
 from tabula.model import Case, PolylineSketch, RegionSketch
 from tabula.model.load import (
     DOMAIN_ALIASES,
@@ -471,10 +471,15 @@ def validators():
     return cls(domain_schema()), cls(case_schema())
 
 
-@pytest.mark.parametrize("path", sorted((REPO / "domains").glob("*.json")), ids=lambda p: p.stem)
+DOMAIN_FILES = sorted(p for p in (REPO / "domains").glob("*.json") if "schema" not in p.name)
+
+
+def test_every_domain_file_is_shipped():
+    assert {p.stem for p in DOMAIN_FILES} == set(available_domains())
+
+
+@pytest.mark.parametrize("path", DOMAIN_FILES, ids=lambda p: p.stem)
 def test_domain_files_match_schema(validators, path: Path):
-    if "schema" in path.name:
-        pytest.skip("the schema itself")
     errors = [e.message for e in validators[0].iter_errors(json.loads(path.read_text()))]
     assert errors == []
 
@@ -529,7 +534,8 @@ def test_formats_doc_covers_every_field():
     fields = _schema_properties(case_schema()) | _schema_properties(domain_schema())
     missing = sorted(f for f in fields if f"`{f}`" not in doc)
     assert missing == []
-    for legacy in ("nl", "trajectories", "_id", "argval", "domain_name", *LEGACY_PENALTY_FIELDS, *DOMAIN_ALIASES):
+    legacy_fields = ("nl", "trajectories", "_id", "args[0].argval", "cmd", "domain_name")
+    for legacy in (*legacy_fields, *LEGACY_PENALTY_FIELDS, *DOMAIN_ALIASES):
         assert f"`{legacy}`" in doc, legacy
 
 

@@ -10,13 +10,25 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from tabula.errors import InputError
     from tabula.model.load import load_case
 
-    cases = [load_case(path) for path in args.case]  # all validated before anything is printed
+    cases = []
+    for path in args.case:  # all validated before anything is printed
+        try:
+            cases.append(load_case(path))
+        except InputError as exc:
+            if len(args.case) == 1:
+                raise
+            raise type(exc)(f"{path}: {exc.field}", exc.value, exc.message) from None
     for path, case in zip(args.case, cases):
         objects = sum(len(case.world.objects_inside(r)) for r in case.world.region_names)
         print(
-            f"{path}: ok: domain {case.domain.name}, {len(case.world.regions)} regions, "
-            f"{objects} objects, {len(case.recordings)} recording{'s' if len(case.recordings) != 1 else ''}"
+            f"{path}: ok: domain {case.domain.name}, {_count(len(case.world.regions), 'region')}, "
+            f"{_count(objects, 'object')}, {_count(len(case.recordings), 'recording')}"
         )
     return 0
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"

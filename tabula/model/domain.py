@@ -14,6 +14,8 @@ from typing import Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from tabula.errors import DomainError
+
 __all__ = [
     "ActionType",
     "ParamRef",
@@ -86,12 +88,12 @@ class ActionSchema(Frozen):
     def _check_refs(self) -> "ActionSchema":
         names = [p.name for p in self.params]
         if len(set(names)) != len(names):
-            raise ValueError(f"action {self.name!r} has duplicate parameter names {names}")
+            raise DomainError(f"actions[{self.name}].params", names, "duplicate parameter names")
         for kind, conds in (("preconditions", self.preconditions), ("postconditions", self.postconditions)):
             for var, value in conds.items():
                 if isinstance(value, ParamRef) and value.param not in names:
-                    raise ValueError(
-                        f"action {self.name!r}: {kind}[{var!r}] refers to unknown parameter {value.param!r}"
+                    raise DomainError(
+                        f"actions[{self.name}].{kind}.{var}", value.param, f"refers to an unknown parameter of {self.name}"
                     )
         return self
 
@@ -127,9 +129,9 @@ class StateVariable(Frozen):
         if self.initial is None:
             return self
         if self.type == "bool" and not isinstance(self.initial, bool):
-            raise ValueError(f"state variable {self.name!r} is bool but its initial value is {self.initial!r}")
+            raise DomainError(f"state[{self.name}].initial", self.initial, "a bool variable needs true or false")
         if self.type == "entity" and not isinstance(self.initial, str):
-            raise ValueError(f"state variable {self.name!r} holds an entity but its initial value is {self.initial!r}")
+            raise DomainError(f"state[{self.name}].initial", self.initial, "an entity variable needs an entity name")
         return self
 
 
@@ -161,26 +163,24 @@ class Domain(Frozen):
 
     @model_validator(mode="after")
     def _check(self) -> "Domain":
-        _unique("state variable", [v.name for v in self.state])
-        _unique("action", [a.name for a in self.actions])
-        _unique("catalog entity", [e.name for e in self.catalog])
+        _unique("state", [v.name for v in self.state])
+        _unique("actions", [a.name for a in self.actions])
+        _unique("catalog", [e.name for e in self.catalog])
         variables = {v.name: v for v in self.state}
         for action in self.actions:
             for kind, conds in (("preconditions", action.preconditions), ("postconditions", action.postconditions)):
                 for var, value in conds.items():
                     if var not in variables:
-                        raise ValueError(
-                            f"action {action.name!r}: {kind} name undefined state variable {var!r}"
-                        )
+                        raise DomainError(f"actions[{action.name}].{kind}", var, "undefined state variable")
                     _check_value_type(action, kind, variables[var], value)
         for special in (self.location_variable, self.carry_variable):
             if special not in variables:
-                raise ValueError(f"state variable {special!r} is not declared")
+                raise DomainError("state", special, "state variable is not declared")
         move = self.actions_by_name.get(self.move_action)
         if move is None:
-            raise ValueError(f"move action {self.move_action!r} is not among the actions")
+            raise DomainError("move_action", self.move_action, "not among the actions")
         if len(move.params) != 1:
-            raise ValueError(f"move action {self.move_action!r} must take exactly one parameter")
+            raise DomainError("move_action", self.move_action, "the move action must take exactly one parameter")
         return self
 
     @cached_property
@@ -210,8 +210,6 @@ class Domain(Frozen):
         try:
             return self.actions_by_name[name]
         except KeyError:
-            from tabula.errors import DomainError
-
             raise DomainError("action", name, f"domain {self.name!r} has no such action") from None
 
     def categories_of(self, entity: str) -> tuple[str, ...]:
@@ -235,19 +233,17 @@ def _unique(kind: str, names: list[str]) -> None:
     seen: set[str] = set()
     for n in names:
         if n in seen:
-            raise ValueError(f"duplicate {kind} name {n!r}")
+            raise DomainError(kind, n, "duplicate name")
         seen.add(n)
 
 
 def _check_value_type(action: ActionSchema, kind: str, var: StateVariable, value: Value) -> None:
     if isinstance(value, ParamRef):
         if var.type != "entity":
-            raise ValueError(
-                f"action {action.name!r}: {kind}[{var.name!r}] is bool but refers to parameter {value.param!r}"
-            )
+            raise DomainError(f"actions[{action.name}].{kind}.{var.name}", value.param, "a bool variable cannot take a parameter")
         return
     if var.type == "bool" and not isinstance(value, bool):
-        raise ValueError(f"action {action.name!r}: {kind}[{var.name!r}] must be true or false, not {value!r}")
+        raise DomainError(f"actions[{action.name}].{kind}.{var.name}", value, "must be true or false")
     if var.type == "entity" and not isinstance(value, str):
-        raise ValueError(f"action {action.name!r}: {kind}[{var.name!r}] must be an entity name, not {value!r}")
+        raise DomainError(f"actions[{action.name}].{kind}.{var.name}", value, "must be an entity name")
 

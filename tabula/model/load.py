@@ -97,14 +97,26 @@ def _build(model: Callable[..., M], field: str, error: type[InputError] = InputE
     """Construct a model; a validation failure becomes one InputError naming the first bad field."""
     try:
         return model(**kwargs)
+    except InputError as exc:  # raised by a model validator, with a field relative to the model
+        if not field or exc.field.startswith(field):
+            raise
+        raise type(exc)(_join(field, exc.field), exc.value, exc.message) from None
     except ValidationError as exc:
         first = exc.errors()[0]
-        loc = ".".join(str(x) for x in first["loc"])
-        where = f"{field}.{loc}" if loc and field else (loc or field)
+        where = field
+        for part in first["loc"]:
+            where = f"{where}[{part}]" if isinstance(part, int) else _join(where, str(part))
         msg = first["msg"]
         if msg.startswith("Value error, "):
             msg = msg[len("Value error, ") :]
-        raise error(where, first.get("input"), msg) from None
+        value = None if first["type"] == "missing" else first.get("input")
+        raise error(where, value, "missing field" if first["type"] == "missing" else msg) from None
+
+
+def _join(prefix: str, name: str) -> str:
+    if not prefix:
+        return name
+    return f"{prefix}{name}" if name.startswith("[") else f"{prefix}.{name}"
 
 
 # ---------------------------------------------------------------- domains
@@ -139,11 +151,10 @@ def _domain_from_data(data: Any, source: str, base_dir: Path | None = None) -> D
     data = dict(data)
     parent = data.pop("extends", None)
     if parent is not None:
-        base = load_domain(parent, base_dir)
-        data.setdefault("state", [v.model_dump() for v in base.state])
-        data.setdefault("actions", [a.model_dump(mode="json") for a in base.actions])
-        data.setdefault("catalog", [e.model_dump() for e in base.catalog])
-        data.pop("$schema", None)
+        base = load_domain(parent, base_dir).model_dump(mode="json")
+        for key, value in base.items():
+            if key not in ("name", "description"):
+                data.setdefault(key, value)
     data.pop("$schema", None)
     return _build(Domain, "domain", DomainError, **data)
 
@@ -167,7 +178,7 @@ def parse_case(data: Any, name: str = "case", base_dir: Path | None = None) -> C
     if "format" in data:
         raise CaseFormatError("format", data["format"], f"unknown case format; expected {NATIVE_FORMAT!r}")
     if "nl" in data or "trajectories" in data:
-        return _legacy_case(data, name)
+        return _legacy_case(data, name, base_dir)
     raise CaseFormatError(
         "case", sorted(data)[:6], f"neither a {NATIVE_FORMAT} case nor an original-suite case (nl, trajectories)"
     )
@@ -188,7 +199,7 @@ def _json_kind(python: str) -> str:
     return {"dict": "an object", "list": "a list", "str": "a string", "int": "an integer"}.get(python, python)
 
 
-def _legacy_case(data: dict, name: str) -> Case:
+def _legacy_case(data: dict, name: str, base_dir: Path | None = None) -> Case:
     _check_duplicates({k: v for k, v in data.items() if k != "world"}, "")
     world_data = _require(data, "world", dict)
     regions_data = _require(world_data, "regions", dict, "world")
@@ -223,17 +234,35 @@ def _legacy_case(data: dict, name: str) -> Case:
     for key, value in penalties_data.items():
         if key not in LEGACY_PENALTIES:
             raise CaseFormatError(f"penalties.{key}", value, f"unknown penalty; known: {', '.join(LEGACY_PENALTIES)}")
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise CaseFormatError(f"penalties.{key}", value, "must be a whole number")
-        if value < 0:
-            raise InputError(f"penalties.{key}", value, "penalty must not be negative")
-        penalties[LEGACY_PENALTIES[key]] = value
+        penalties[LEGACY_PENALTIES[key]] = _penalty(value, f"penalties.{key}")
     domain_name = _require(data, "domain_name", str)
-    domain = load_domain(domain_name) if domain_name else load_domain("home")
+    domain = load_domain(domain_name, base_dir) if domain_name else load_domain("home")
     return _build(
         Case, "", InputError, name=name, domain=domain, world=world, recordings=tuple(recordings),
         penalties=Penalties(**penalties),
     )
+
+
+def _penalty(value: Any, where: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise CaseFormatError(where, value, "must be a whole number")
+    if value < 0:
+        raise InputError(where, value, "penalty must not be negative")
+    return value
+
+
+def _native_penalties(data: dict) -> Penalties:
+    known = Penalties.model_fields
+    for key, value in data.items():
+        if key not in known:
+            raise CaseFormatError(f"penalties.{key}", value, f"unknown penalty; known: {', '.join(known)}")
+    return Penalties(**{key: _penalty(value, f"penalties.{key}") for key, value in data.items()})
+
+
+def _no_unknown_fields(data: dict, known: set[str], where: str) -> None:
+    for key in data:
+        if key not in known:
+            raise CaseFormatError(_join(where, key), data[key], f"unknown field; known: {', '.join(sorted(known))}")
 
 
 def _legacy_object(obj: Any, where: str) -> WorldObject:
@@ -270,13 +299,12 @@ def _legacy_sketch(sketch: Any, where: str) -> RegionSketch:
 
 def _native_case(data: dict, name: str, base_dir: Path | None) -> Case:
     _check_duplicates(data, "")
-    known = {"format", "name", "description", "domain", "world", "recordings", "penalties", "map"}
-    for key in data:
-        if key not in known:
-            raise CaseFormatError(key, data[key], f"unknown field; known: {', '.join(sorted(known))}")
+    _no_unknown_fields(data, {"$schema", "format", "name", "description", "domain", "world", "recordings",
+                              "penalties", "map"}, "")
     domain = load_domain(_require(data, "domain", str), base_dir)
     world_data = _require(data, "world", dict)
     regions_data = _require(world_data, "regions", list, "world")
+    _no_unknown_fields(world_data, {"regions"}, "world")
     seen: set[str] = set()
     regions = []
     for i, region in enumerate(regions_data):
@@ -296,7 +324,7 @@ def _native_case(data: dict, name: str, base_dir: Path | None) -> Case:
     if not recordings_data:
         raise CaseFormatError("recordings", [], "a case needs at least one recording")
     recordings = tuple(_native_recording(r, f"recordings[{i}]") for i, r in enumerate(recordings_data))
-    penalties = _build(Penalties, "penalties", InputError, **_require(data, "penalties", dict)) if "penalties" in data else Penalties()
+    penalties = _native_penalties(_require(data, "penalties", dict)) if "penalties" in data else Penalties()
     map_ref = _build(MapRef, "map", InputError, **_require(data, "map", dict)) if "map" in data else None
     return _build(
         Case, "", InputError, name=data.get("name", name), domain=domain, world=world, recordings=recordings,
@@ -317,6 +345,7 @@ def _native_object(obj: Any, where: str) -> WorldObject:
 def _native_recording(rec: Any, where: str) -> Recording:
     if not isinstance(rec, dict):
         raise CaseFormatError(where, rec, "must be an object with 'utterance' and 'sketch'")
+    _no_unknown_fields(rec, {"utterance", "sketch"}, where)
     utterance = rec.get("utterance", "")
     if not isinstance(utterance, str):
         raise CaseFormatError(f"{where}.utterance", utterance, "must be a string")

@@ -30,13 +30,13 @@ from pydantic import ConfigDict, Field
 
 from tabula.model.case import MapRef, Penalties
 from tabula.model.domain import Domain, Frozen
+from tabula.model.load import NATIVE_FORMAT
 from tabula.model.world import Point, Region, WorldObject
 
 __all__ = ["JSON_SCHEMA_DIALECT", "SCHEMA_FILES", "domain_schema", "case_schema", "render", "main"]
 
 JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
 
-NATIVE_FORMAT = "tabula-case/1"  # same value as tabula.model.load.NATIVE_FORMAT (a test checks)
 
 
 # ------------------------------------------------------------ the native case file, as written
@@ -103,7 +103,7 @@ class CaseFile(Frozen):
 
     model_config = ConfigDict(title="Tabula case")
 
-    format: Literal["tabula-case/1"]
+    format: Literal[NATIVE_FORMAT]  # type: ignore[valid-type]
     name: str = Field(default="", description="Case name; defaults to the file name without .json.")
     description: str = ""
     domain: Name = Field(

@@ -7,6 +7,7 @@ from typing import Iterator, Literal
 
 from pydantic import Field, model_validator
 
+from tabula.errors import WorldError
 from tabula.model.domain import Frozen
 
 __all__ = ["WorldObject", "Region", "World", "Point"]
@@ -53,7 +54,7 @@ class World(Frozen):
         seen: set[str] = set()
         for name, _ in self._walk():
             if name in seen:
-                raise ValueError(f"duplicate name {name!r} in the world")
+                raise WorldError("regions", name, "duplicate name in the world (regions and objects share one namespace)")
             seen.add(name)
         return self
 
@@ -153,12 +154,17 @@ class World(Frozen):
 
         def grow(container: str, objs: tuple[WorldObject, ...]) -> tuple[WorldObject, ...]:
             new = tuple(grow_object(o) for o in objs)
-            extra = tuple(WorldObject(name=n, placed_by="synthesis") for n in added.get(container, ()))
+            extra = tuple(
+                WorldObject(name=n, objects=grow(n, ()), placed_by="synthesis") for n in added.get(container, ())
+            )
             return new + extra
 
         def grow_object(o: WorldObject) -> WorldObject:
             return o.model_copy(update={"objects": grow(o.name, o.objects)})
 
         regions = tuple(r.model_copy(update={"objects": grow(r.name, r.objects)}) for r in self.regions)
-        new_regions = tuple(Region(name=c, objects=grow(c, ())) for c in added if c not in self._containers)
+        created = {n for names in added.values() for n in names}
+        new_regions = tuple(
+            Region(name=c, objects=grow(c, ())) for c in added if c not in self._containers and c not in created
+        )
         return World(regions=regions + new_regions)

@@ -191,6 +191,38 @@ class TraceProblem:
         p = self.penalties
         return p.creation + (p.duplicate_creation if self.world.placed_by_user(name) else 0)
 
+    @cached_property
+    def relaxed_applicable(self) -> frozenset[int]:
+        """Candidates whose preconditions can ever hold, ignoring that effects overwrite each other
+        (a delete relaxation): a candidate outside this set never runs in any trace."""
+        facts = {(i, v) for i, v in enumerate(self.initial_state)}
+        applicable: set[int] = set()
+        changed = True
+        while changed:
+            changed = False
+            for g in self.candidates:
+                if g.index in applicable:
+                    continue
+                if all((i, v) in facts or (i, None) in facts for i, v in g.pre):
+                    applicable.add(g.index)
+                    new = set(g.post) - facts
+                    changed = True
+                    facts |= new
+        return frozenset(applicable)
+
+    def blocked_precondition(self, g: Grounded) -> str | None:
+        """A precondition of ``g`` no reachable state meets, in words, or None."""
+        if g.index in self.relaxed_applicable:
+            return None
+        reachable = {(i, v) for i, v in enumerate(self.initial_state)}
+        for other in self.candidates:
+            if other.index in self.relaxed_applicable:
+                reachable |= set(other.post)
+        for i, v in g.pre:
+            if (i, v) not in reachable and (i, None) not in reachable:
+                return f"{self.domain.state[i].name} = {v!r}"
+        return "its preconditions"
+
     def sort_key(self, g: Grounded) -> tuple:
         return action_key(self.domain, g.action)
 

@@ -6,10 +6,12 @@ the current visit, a move that starts a new first visit, a move back to a visite
 the first visit after which rules 1-3 hold), or, for an attached recording, a move into a state
 an earlier recording already has.
 
-Nodes are ordered by ``(g + h, length, trace)``, where the trace compares action by action in
-the documented tie-breaking order (candidate indices are sorted in that order). ``h`` is an
-admissible lower bound (see :func:`heuristic`), so the first goal popped has minimum cost, then
-fewest actions, then the lexicographically smallest trace.
+Nodes are ordered by ``(g + h, length + h_len, trace)``, where the trace compares action by
+action in the documented tie-breaking order (candidate indices are sorted in that order). ``h``
+and ``h_len`` are admissible lower bounds on the cost and on the number of actions still to come
+(see :meth:`_Search.heuristic`, :meth:`_Search.length_bound`), so the first goal popped has minimum
+cost, then fewest actions, then the lexicographically smallest trace (a prefix sorts before its
+extensions, so no prefix of a smaller trace can be left behind).
 
 Termination: first visits have distinct locations (a move back to one closes the lasso), so a
 trace has at most ``len(move_targets)`` first visits; within a visit, a configuration (robot state,
@@ -76,7 +78,30 @@ class _Search:
         self.share = [
             [bool(a & b) for b in problem.hint_matches] for a in problem.hint_matches
         ]
+        names = list(dict.fromkeys(problem.waypoints))
+        targets = {
+            w: frozenset(t for t in problem.move_targets if problem.matches_waypoint(t, w)) | {w} for w in names
+        }
+        self.remaining_waypoints = [
+            tuple(targets[w] for w in dict.fromkeys(problem.waypoints[i:])) for i in range(self.m + 1)
+        ]
+        self.nested = any(problem.world.is_inside(a, b) for a in names for b in names if a in problem.world)
+        self.required = [self._common_preconditions(m) for m in problem.hint_matches]
+        self.needs_object = [self._common_missing_objects(m) for m in problem.hint_matches]
         self.free_hint = [any(problem.candidates[i].is_move for i in m) for m in problem.hint_matches]
+
+    def _common_preconditions(self, matches: frozenset[int]) -> frozenset[tuple[int, object]]:
+        """Preconditions every candidate of a hint has: they must hold before the hint is met."""
+        pres = [frozenset(self.p.candidates[i].pre) for i in matches]
+        return frozenset.intersection(*pres) if pres else frozenset()
+
+    def _common_missing_objects(self, matches: frozenset[int]) -> frozenset[str]:
+        """Physical arguments not in the world that every candidate of a hint uses: each must be created."""
+        p = self.p
+        sets = [frozenset(a for a in p.candidates[i].physical_args if a not in p.world) for i in matches]
+        if any(p.candidates[i].is_move for i in matches):
+            return frozenset()
+        return frozenset.intersection(*sets) if sets else frozenset()
 
     # ---------------------------------------------------------- requirements
 
@@ -196,6 +221,8 @@ class _Search:
         p = self.p
         k = next(i for i, (loc, _) in enumerate(node.visits) if loc == g.action.args[0])
         cycle = node.trace[node.visits[k][1] :]
+        if not self.replay_can_finish(node, k, cycle):
+            return None
         state, wi, hk, det = node.state, node.wi, node.hk, node.det
         replayed: list[int] = []
         rounds = (self.m - wi) + (self.k - hk) + bin(self.full & ~det).count("1") + 2
@@ -216,32 +243,71 @@ class _Search:
                     )
         return None
 
+    def replay_can_finish(self, node: Node, k: int, cycle: tuple[int, ...]) -> bool:
+        """Quick necessary condition: the cycle holds a match for every remaining requirement."""
+        locations = {loc for loc, _ in node.visits[k:]}
+        if any(targets.isdisjoint(locations) for targets in self.remaining_waypoints[node.wi]):
+            return False
+        actions = set(cycle)
+        if any(actions.isdisjoint(self.p.hint_matches[j]) for j in range(node.hk, self.k)):
+            return False
+        covered = node.det
+        for index in actions:
+            covered |= self.covers[index]
+        return covered == self.full
+
     # ---------------------------------------------------------- heuristic
 
     def heuristic(self, node: Node) -> int:
         """Admissible lower bound on the cost still to pay (see module docstring)."""
         if node.goal:
             return 0
-        visited = [loc for loc, _ in node.visits]
-        new_visits = self.unreached_waypoints(node.wi, visited)
+        new_visits = self.unreached_waypoints(node)
         if self.p.rejoin and new_visits:
             new_visits -= 1
         if node.visits and not node.has_action:
             new_visits += 1
-        actions = self.unmatched_hint_lower_bound(node)
+        actions = self.unmatched_hint_lower_bound(node) + self.support_lower_bound(node)
+        creations = self.creation_lower_bound(node)
         spread = self.na * actions + self.ew * max(0, new_visits - actions)
         filled = self.na * max(actions, new_visits)
-        return min(spread, filled)
+        return min(spread, filled) + creations
 
-    def unreached_waypoints(self, wi: int, visited: list[str]) -> int:
-        """Distinct remaining waypoints no visited location matches: each needs a new first visit."""
+    def support_lower_bound(self, node: Node) -> int:
+        """1 when a remaining hint needs a precondition that only a non-move action outside every
+        remaining hint can establish (putting needs a grab first), else 0."""
         p = self.p
-        remaining = {
-            w for w in p.waypoints[wi:] if not any(p.matches_waypoint(loc, w) for loc in visited)
-        }
-        if any(p.world.is_inside(a, b) for a in remaining for b in remaining if a in p.world):
-            return 1 if remaining else 0
-        return len(remaining)
+        hinted = set().union(*p.hint_matches[node.hk :]) if node.hk < self.k else set()
+        for j in range(node.hk, self.k):
+            for var, value in self.required[j]:
+                have = node.state[var]
+                if have is None or have == value:
+                    continue
+                makers = [g for g in p.candidates if (var, value) in g.post]
+                if makers and all(not g.is_move and g.index not in hinted for g in makers):
+                    return 1
+        return 0
+
+    def creation_lower_bound(self, node: Node) -> int:
+        """Objects not in the world that remaining hints must use and the trace has not created yet."""
+        if node.hk >= self.k:
+            return 0
+        made = {name for name, _ in node.created}
+        needed = set().union(*self.needs_object[node.hk :]) - made
+        return self.p.penalties.creation * len(needed)
+
+    def unreached_waypoints(self, node: Node) -> int:
+        """Distinct remaining waypoints no visited location matches: each needs a new first visit."""
+        visited = {loc for loc, _ in node.visits}
+        count = sum(1 for targets in self.remaining_waypoints[node.wi] if targets.isdisjoint(visited))
+        return min(count, 1) if self.nested else count
+
+    def length_bound(self, node: Node) -> int:
+        """Admissible lower bound on actions still to come: each remaining waypoint needs its own move,
+        each remaining hint its own action."""
+        if node.goal:
+            return 0
+        return max(self.m - node.wi, self.k - node.hk)
 
     def unmatched_hint_lower_bound(self, node: Node) -> int:
         """Size of a set of remaining hints that no trace action matches and that share no candidate."""
@@ -263,7 +329,7 @@ class _Search:
             return self.result(Status.infeasible, None, started, 0, reason)
         counter = 0
         root = self.root()
-        frontier = [(self.heuristic(root), 0, (), counter, root)]
+        frontier = [(self.heuristic(root), self.length_bound(root), (), counter, root)]
         best_goal: Node | None = None
         furthest = root
         expanded = 0
@@ -282,16 +348,19 @@ class _Search:
                 f = child.g + self.heuristic(child)
                 if child.goal and (best_goal is None or (child.g, len(child.trace), child.trace) < (best_goal.g, len(best_goal.trace), best_goal.trace)):
                     best_goal = child
-                heapq.heappush(frontier, (f, len(child.trace), child.trace, counter, child))
+                heapq.heappush(frontier, (f, len(child.trace) + self.length_bound(child), child.trace, counter, child))
         return self.result(Status.infeasible, None, started, expanded, self.explain(furthest))
 
     def precheck(self) -> str | None:
         """Requirements no candidate action can ever meet, found before searching."""
         p = self.p
         for j, (hint, matches) in enumerate(zip(p.hints, p.hint_matches)):
+            alts = " or ".join(a.describe() for a in hint.alternatives)
             if not matches:
-                alts = " or ".join(a.describe() for a in hint.alternatives)
                 return f"core command {j + 1} ({alts}) matches no action the robot can take in this world"
+            if not matches & p.relaxed_applicable:
+                blocked = p.blocked_precondition(p.candidates[min(matches)])
+                return f"core command {j + 1} ({alts}) can never run: no reachable state has {blocked}"
         for e, matches in zip(p.detached, p.detached_matches):
             if not matches:
                 return f"the entity {e!r} named in the utterance is not an argument of any action the robot can take"

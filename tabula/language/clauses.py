@@ -1,0 +1,338 @@
+"""One sentence -> command and event clauses, each with its verbs, particles and speech.
+
+* An event clause opens with *when, whenever, if, once, as soon as, after, before, until, unless*
+  (followed, before any comma, by a verb) and runs over its subject and verb to a comma, *then*,
+  *please*, another opener, or the first command verb in its base form ("when I arrive | bring in
+  the groceries"). When its verb is a speech verb ("if they say yes") it ends where the speech ends.
+* The rest are command clauses. Their verbs head commands; a verb that names no action heads one
+  only at the start or after *and / then / ,* (so "go grab the toy" has two commands, "bring water"
+  one).
+* Speech follows *say, ask, speak, shout...* directly, and *tell, ask, warn, remind, inform* after the
+  person spoken to ("tell them hello"); after *tell* a narrative cue ("about", "the story of") or a
+  named entity means a narrative follows instead. Quoted speech is taken whole; unquoted speech runs to
+  the end of the clause, or to *and / then / ,* followed by a command verb of the lemma lists (in an
+  event clause also to a comma or such a verb alone).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, Sequence
+
+from tabula.language.entities import EntityMatch
+from tabula.language.lexicon import Lexicon
+from tabula.language.tokens import Token, span_text
+from tabula.language.words import (
+    ADDRESS_VERBS,
+    ADDRESSEES,
+    AUXILIARIES,
+    BLOCKS_VERB,
+    COMMAND_CUES,
+    EDGE_WORDS,
+    HEAR_SKIP,
+    HEAR_VERBS,
+    JOINERS,
+    MULTIWORD_SUBORDINATORS,
+    NARRATIVE_CUES,
+    PARTICLES,
+    SAY_VERBS,
+    SEQUENCE_FILLERS,
+    SPEECH_OPENERS,
+    SUBORDINATORS,
+)
+
+__all__ = ["SpeechSpan", "Verb", "Part", "SentenceReader", "SPEECH_TRIM"]
+
+SPEECH_TRIM = " \t\n.,!?;:\"'“”‘’"
+"""Characters trimmed from both ends of speech."""
+
+_ASK_CLAUSE = frozenset({"if", "whether"})
+
+
+@dataclass(frozen=True)
+class SpeechSpan:
+    """Speech found at tokens ``start`` to ``end`` (exclusive)."""
+
+    start: int
+    end: int
+    text: str
+
+
+@dataclass(frozen=True)
+class Verb:
+    """A verb at token ``index`` (its base form ``base``); tokens up to ``end`` are its arguments."""
+
+    index: int
+    base: str | None
+    end: int
+    particle: str | None = None
+    particle_index: int | None = None
+    speech: SpeechSpan | None = None
+
+
+@dataclass(frozen=True)
+class Part:
+    """A clause of a sentence: tokens ``start`` to ``end``; for an event, ``subject_end`` ends opener and subject."""
+
+    kind: Literal["command", "event"]
+    start: int
+    end: int
+    verbs: tuple[Verb, ...]
+    subject_end: int = 0
+
+    def text(self, text: str, tokens: Sequence[Token]) -> str:
+        """The clause as typed, without edge punctuation and edge "and / then"."""
+        inner = list(tokens[self.start : self.end])
+        while inner and (inner[0].kind == "punct" or inner[0].norm in EDGE_WORDS):
+            inner.pop(0)
+        while inner and (inner[-1].kind == "punct" or inner[-1].norm in EDGE_WORDS):
+            inner.pop()
+        return span_text(text, inner)
+
+
+class SentenceReader:
+    """Reads one sentence: its tokens, the entities found in them, and a domain lexicon."""
+
+    def __init__(self, text: str, tokens: Sequence[Token], entities: Sequence[EntityMatch], lexicon: Lexicon) -> None:
+        self.text = text
+        self.tokens = tokens
+        self.entities = entities
+        self._lex = lexicon
+        self._entity_at = {i: e for e in entities for i in range(e.start, e.end)}
+
+    # ------------------------------------------------------------ token tests
+
+    def word(self, i: int) -> str | None:
+        """The normalised word at ``i``, or None for punctuation, quotes and out of range."""
+        if 0 <= i < len(self.tokens) and self.tokens[i].is_word:
+            return self.tokens[i].norm
+        return None
+
+    def is_comma(self, i: int) -> bool:
+        return 0 <= i < len(self.tokens) and self.tokens[i].kind == "punct"
+
+    def verb_at(self, i: int) -> str | None:
+        """The base form of the verb at ``i``, or None if the token cannot be a verb there."""
+        word = self.word(i)
+        if word is None or i in self._entity_at:
+            return None
+        if self.word(i - 1) in BLOCKS_VERB:
+            return None
+        return self._lex.base_form(word)
+
+    def _is_base(self, i: int, verb: str | None) -> bool:
+        return verb is not None and self.word(i) == verb
+
+    def _adjacent_particle(self, i: int, verb: str, limit: int) -> str | None:
+        particle = self.word(i + 1)
+        if i + 1 < limit and particle in PARTICLES and self._lex.is_phrase(verb, particle):
+            return particle
+        return None
+
+    def command_verb_at(self, i: int) -> str | None:
+        """A base-form verb at ``i`` that names a command of the domain ("say", "bring")."""
+        verb = self.verb_at(i)
+        if not self._is_base(i, verb):
+            return None
+        particle = self._adjacent_particle(i, verb, len(self.tokens))
+        return verb if self._lex.actions(verb, particle, "command") else None
+
+    def _lemma_command_at(self, i: int) -> bool:
+        verb = self.verb_at(i)
+        return self._is_base(i, verb) and self._lex.in_lemma_list(verb, "command")
+
+    def is_auxiliary(self, i: int) -> bool:
+        token = self.tokens[i] if 0 <= i < len(self.tokens) else None
+        if token is None or not token.is_word:
+            return False
+        low = token.text.lower().replace("’", "'")
+        return token.norm in AUXILIARIES or low.endswith(("'m", "'re", "'s"))
+
+    # ------------------------------------------------------------ openers
+
+    def opener_length(self, i: int) -> int:
+        """How many tokens open an event clause at ``i`` (0: none)."""
+        length = self._opener_words(i)
+        if not length or (self.word(i), self.word(i + 1)) in SEQUENCE_FILLERS or self._asked(i):
+            return 0
+        for j in range(i + length, len(self.tokens)):
+            if self.is_comma(j):
+                return 0
+            if self.is_auxiliary(j) or self.verb_at(j):
+                return length
+        return 0
+
+    def _opener_words(self, i: int) -> int:
+        for words in MULTIWORD_SUBORDINATORS:
+            if tuple(self.word(i + k) for k in range(len(words))) == words:
+                return len(words)
+        return 1 if self.word(i) in SUBORDINATORS else 0
+
+    def _asked(self, i: int) -> bool:
+        """ "ask (them) if ..." is what is asked, not a condition."""
+        if self.word(i) not in _ASK_CLAUSE:
+            return False
+        return self.verb_at(i - 1) == "ask" or (self.word(i - 1) in ADDRESSEES and self.verb_at(i - 2) == "ask")
+
+    # ------------------------------------------------------------ parts
+
+    def parts(self) -> list[Part]:
+        """The clauses of the sentence in order."""
+        parts: list[Part] = []
+        start = i = 0
+        while i < len(self.tokens):
+            length = self.opener_length(i)
+            if not length:
+                i += 1
+                continue
+            if start < i:
+                parts.append(self.command(start, i))
+            event = self.event(i, length)
+            parts.append(event)
+            start = i = event.end
+        if start < len(self.tokens):
+            parts.append(self.command(start, len(self.tokens)))
+        return [p for p in parts if p.text(self.text, self.tokens)]
+
+    def event(self, start: int, opener: int) -> Part:
+        """The event clause opened at ``start`` by ``opener`` tokens."""
+        index, verb = self._event_verb(start + opener)
+        if index is None:
+            end = self._event_end(start + opener)
+            return Part("event", start, end, (), end)
+        particle = self._adjacent_particle(index, verb, len(self.tokens)) if verb else None
+        after = index + (2 if particle else 1)
+        speech = self.speech(index, verb, len(self.tokens), event=True) if verb else None
+        end = speech.end if speech else self._event_end(after)
+        return Part("event", start, end, (Verb(index, verb, end, particle, index + 1 if particle else None, speech),), index)
+
+    def _event_verb(self, j: int) -> tuple[int | None, str | None]:
+        """The event's verb after its subject: (index, base), base None for a bare auxiliary."""
+        while j < len(self.tokens) and not self.is_comma(j):
+            if self.is_auxiliary(j):
+                k = j + 1 + (self.word(j + 1) == "not")
+                verb = self.verb_at(k)
+                return (k, verb) if verb and not self._is_base(k, verb) else (j, None)
+            verb = self.verb_at(j)
+            if verb:
+                return j, verb
+            j += 1
+        return None, None
+
+    def _event_end(self, k: int) -> int:
+        while k < len(self.tokens):
+            if self.is_comma(k) or self.word(k) in COMMAND_CUES or self.opener_length(k) or self.command_verb_at(k):
+                return k
+            k += 1
+        return k
+
+    def command(self, start: int, end: int) -> Part:
+        """The command clause of tokens ``start`` to ``end``, with a verb for each command."""
+        heads: list[tuple[int, str, SpeechSpan | None]] = []
+        k = start
+        while k < end:
+            verb = self.verb_at(k)
+            if verb is None or not self._heads_command(k, verb, bool(heads), end):
+                k += 1
+                continue
+            speech = self.speech(k, verb, end, event=False)
+            heads.append((k, verb, speech))
+            k = speech.end if speech else k + 1
+        return Part("command", start, end, self._verbs(heads, end))
+
+    def _heads_command(self, k: int, verb: str, after_head: bool, end: int) -> bool:
+        if not after_head or self._joined(k):
+            return True
+        return bool(self._lex.actions(verb, self._adjacent_particle(k, verb, end), "command"))
+
+    def _joined(self, k: int) -> bool:
+        before = self.tokens[k - 1] if k > 0 else None
+        return before is not None and (before.norm in JOINERS or before.text in JOINERS)
+
+    def _verbs(self, heads: list[tuple[int, str, SpeechSpan | None]], end: int) -> tuple[Verb, ...]:
+        verbs = []
+        for n, (index, base, speech) in enumerate(heads):
+            span_end = heads[n + 1][0] if n + 1 < len(heads) else end
+            particle, where = self._particle(index, base, span_end, speech)
+            verbs.append(Verb(index, base, span_end, particle, where, speech))
+        return tuple(verbs)
+
+    def _particle(self, index: int, verb: str, end: int, speech: SpeechSpan | None) -> tuple[str | None, int | None]:
+        """A particle of a phrasal verb: next to it ("pick up the toy") or after its object ("bring them in")."""
+        adjacent = self._adjacent_particle(index, verb, end)
+        if adjacent:
+            return adjacent, index + 1
+        stop = speech.start if speech else end
+        for q in range(index + 2, stop):
+            word = self.word(q)
+            if word in PARTICLES and q not in self._entity_at and self._particle_ends(q, stop):
+                if self._lex.is_phrase(verb, word):
+                    return word, q
+        return None, None
+
+    def _particle_ends(self, q: int, stop: int) -> bool:
+        """A particle after the object ends the phrase: clause end, punctuation or another particle follows."""
+        nxt = q + 1
+        return nxt >= stop or self.tokens[nxt].kind == "punct" or self.word(nxt) in PARTICLES or self.word(nxt) in JOINERS
+
+    # ------------------------------------------------------------ speech
+
+    def speech(self, index: int, verb: str, limit: int, event: bool) -> SpeechSpan | None:
+        """The speech a speech verb at ``index`` takes, or None."""
+        if verb not in SAY_VERBS and verb not in ADDRESS_VERBS and verb not in HEAR_VERBS:
+            return None
+        s = index + 1
+        if verb in HEAR_VERBS:
+            while self.word(s) in HEAR_SKIP:
+                s += 1
+        addressed = self._addressee(s)
+        if verb in ADDRESS_VERBS and verb not in SAY_VERBS:
+            if addressed is None:
+                return None
+            s = addressed
+        elif addressed is not None and verb == "ask":
+            s = addressed
+        return self._speech_from(s, limit, event, narrative_check=verb in ADDRESS_VERBS and verb not in SAY_VERBS)
+
+    def _speech_from(self, s: int, limit: int, event: bool, narrative_check: bool) -> SpeechSpan | None:
+        while s < limit and (self.word(s) in SPEECH_OPENERS or (self.tokens[s].text in SPEECH_OPENERS)):
+            s += 1
+        if s < limit and self.tokens[s].kind == "quote":
+            text = self.tokens[s].quoted.strip(SPEECH_TRIM)
+            return SpeechSpan(s, s + 1, " ".join(text.split())) if text else None
+        end = self._speech_end(s, limit, event)
+        if narrative_check and self._narrative(s, end):
+            return None
+        text = span_text(self.text, list(self.tokens[s:end])).strip(SPEECH_TRIM)
+        return SpeechSpan(s, end, text) if text else None
+
+    def _addressee(self, s: int) -> int | None:
+        """The index after the person spoken to at ``s`` ("them", "the person"), or None."""
+        if self.word(s) in ADDRESSEES:
+            return s + 1
+        at = s + 1 if self.word(s) in ("the", "a", "this", "that") else s
+        entity = self._entity_at.get(at)
+        if entity is not None and entity.start == at and "person" in entity.categories:
+            return entity.end
+        return None
+
+    def _narrative(self, s: int, end: int) -> bool:
+        if any(self.word(k) in NARRATIVE_CUES for k in (s, s + 1) if k < end):
+            return True
+        return any(s <= e.start < end for e in self.entities)
+
+    def _speech_end(self, s: int, limit: int, event: bool) -> int:
+        for k in range(s, limit):
+            token = self.tokens[k]
+            if event and (token.text == "," or token.norm == "then"):
+                return k
+            if k > s and (token.norm in JOINERS or token.text in JOINERS) and self._command_follows(k, limit):
+                return k
+            if event and k > s and self._lemma_command_at(k):
+                return k
+        return limit
+
+    def _command_follows(self, k: int, limit: int) -> bool:
+        while k < limit and (self.tokens[k].norm in JOINERS or self.tokens[k].text in JOINERS):
+            k += 1
+        return k < limit and self._lemma_command_at(k)

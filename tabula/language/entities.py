@@ -1,0 +1,85 @@
+"""Entity names found in an utterance: catalog names and world names, matched on stemmed tokens.
+
+Names are matched longest first ("directions to the visitor center" before "visitor center"),
+on Porter stems so plurals and singulars meet ("toys" -> toy, "cabinet" -> cabinets). Number
+words count as digits ("aisle one" -> aisle_1). A world name missing from the catalog counts as a
+location (a region also as a room), since every world name is a place the robot can go to.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+from tabula.model.domain import Domain
+from tabula.model.world import World
+from tabula.language.tokens import Token
+from tabula.language.words import NUMBERS
+
+__all__ = ["EntityMatch", "EntityIndex", "name_words"]
+
+_NAME_WORD = re.compile(r"[^\W_]+")
+
+
+@dataclass(frozen=True)
+class EntityMatch:
+    """An entity named by tokens ``start`` to ``end`` (exclusive) of a sentence."""
+
+    name: str
+    categories: tuple[str, ...]
+    start: int
+    end: int
+
+
+def name_words(name: str) -> list[str]:
+    """The words of an entity name: "aisle_1" -> ["aisle", "1"], "Three Little Pigs" -> three, little, pigs."""
+    return [w.lower() for w in _NAME_WORD.findall(name)]
+
+
+class EntityIndex:
+    """The entities one parser recognises, keyed by their stemmed words."""
+
+    def __init__(self, domain: Domain, world: World | None, stem: Callable[[str], str]) -> None:
+        self._stem = stem
+        self._names: dict[tuple[str, ...], tuple[str, tuple[str, ...]]] = {}
+        for entity in domain.catalog:
+            self._add(entity.name, entity.categories)
+        if world is not None:
+            for name in world.names:
+                self._add(name, ("location", "room") if world.is_region(name) else ("location",))
+        self._longest = max((len(k) for k in self._names), default=0)
+
+    def key(self, word: str) -> str:
+        """The form a word is compared in: lower case, number words as digits, Porter-stemmed."""
+        word = word.lower()
+        return self._stem(NUMBERS.get(word, word))
+
+    def _add(self, name: str, categories: tuple[str, ...]) -> None:
+        key = tuple(self.key(w) for w in name_words(name))
+        if key and key not in self._names:  # the catalog comes first and wins
+            self._names[key] = (name, categories)
+
+    def find(self, tokens: Sequence[Token]) -> list[EntityMatch]:
+        """Entities named in ``tokens``, left to right, longest match first, without overlaps."""
+        keys = [self.key(t.norm) if t.is_word else None for t in tokens]
+        found: list[EntityMatch] = []
+        i = 0
+        while i < len(tokens):
+            match = self._longest_at(keys, i)
+            if match is None:
+                i += 1
+                continue
+            found.append(match)
+            i = match.end
+        return found
+
+    def _longest_at(self, keys: list[str | None], i: int) -> EntityMatch | None:
+        for length in range(min(self._longest, len(keys) - i), 0, -1):
+            window = keys[i : i + length]
+            if None in window:
+                continue
+            entry = self._names.get(tuple(window))  # type: ignore[arg-type]
+            if entry is not None:
+                return EntityMatch(entry[0], entry[1], i, i + length)
+        return None

@@ -1,0 +1,233 @@
+"""Finding, provisioning and opening Princeton WordNet 3.0 through nltk.
+
+WordNet is looked for in this order:
+
+1. nltk's own data (``nltk.data.find("corpora/wordnet")``: ``python -m nltk.downloader wordnet``);
+2. a copy Tabula made earlier in its data folder (``$TABULA_DATA_DIR``, default
+   ``$XDG_CACHE_HOME/tabula`` or ``~/.cache/tabula``), under ``nltk_data/corpora/wordnet``;
+3. Debian's ``wordnet-base`` + ``wordnet-sense-index`` files (``$TABULA_WORDNET_SOURCE``, default
+   ``/usr/share/wordnet``), copied into that folder together with the ``lexnames`` table that
+   Debian lacks (shipped in ``tabula/language/data``).
+
+nltk only opens corpora below a directory on ``nltk.data.path``, so Tabula's data folder is added
+there. The reader is built once per process (:func:`load_wordnet`) and reads only the verb part of
+WordNet, which is all the parser needs.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import shutil
+import warnings
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from tabula.errors import LanguageError
+
+__all__ = [
+    "DEBIAN_SOURCE",
+    "REQUIRED_FILES",
+    "INSTALL_HINT",
+    "data_dir",
+    "source_dir",
+    "nltk_wordnet_root",
+    "provision",
+    "locate_wordnet",
+    "open_wordnet",
+    "load_wordnet",
+]
+
+DEBIAN_SOURCE = Path("/usr/share/wordnet")
+"""Where Debian's wordnet-base and wordnet-sense-index put the WordNet 3.0 database."""
+
+REQUIRED_FILES = (
+    "cntlist.rev",
+    "index.sense",
+    "index.adj",
+    "index.adv",
+    "index.noun",
+    "index.verb",
+    "data.adj",
+    "data.adv",
+    "data.noun",
+    "data.verb",
+    "adj.exc",
+    "adv.exc",
+    "noun.exc",
+    "verb.exc",
+)
+"""The database files nltk's WordNet reader opens, besides ``lexnames``."""
+
+STAMP = "tabula-provisioned"
+"""File written last into a provisioned copy: its presence means the copy is complete."""
+
+INSTALL_HINT = (
+    "WordNet 3.0 not found: run 'python -m nltk.downloader wordnet', or install Debian's "
+    "wordnet-base and wordnet-sense-index (apt-get install wordnet-base wordnet-sense-index), "
+    "or parse with the domain's lemma lists only (tabula parse --no-wordnet)"
+)
+
+
+def data_dir() -> Path:
+    """Tabula's own data folder: ``$TABULA_DATA_DIR``, else ``$XDG_CACHE_HOME/tabula`` or ``~/.cache/tabula``."""
+    explicit = os.environ.get("TABULA_DATA_DIR")
+    if explicit:
+        return Path(explicit).expanduser()
+    cache = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(cache).expanduser() / "tabula"
+
+
+def source_dir() -> Path:
+    """Where to provision WordNet from: ``$TABULA_WORDNET_SOURCE`` or Debian's ``/usr/share/wordnet``."""
+    return Path(os.environ.get("TABULA_WORDNET_SOURCE") or DEBIAN_SOURCE).expanduser()
+
+
+def nltk_wordnet_root() -> Any | None:
+    """nltk's own WordNet corpus (a path pointer), or None when nltk has none installed."""
+    import nltk
+
+    try:
+        return nltk.data.find("corpora/wordnet")
+    except LookupError:
+        return None
+
+
+def _corpus_dir(base: Path) -> Path:
+    return base / "nltk_data" / "corpora" / "wordnet"
+
+
+def _register(base: Path) -> None:
+    """Put ``base/nltk_data`` on ``nltk.data.path`` so nltk agrees to open the copy below it."""
+    import nltk
+
+    root = str((base / "nltk_data").resolve())
+    if root not in nltk.data.path:
+        nltk.data.path.append(root)
+
+
+def _signature(source: Path) -> str:
+    """Size and modification time of every source file: a changed source is provisioned again."""
+    parts = []
+    for name in REQUIRED_FILES:
+        st = (source / name).stat()
+        parts.append(f"{name} {st.st_size} {int(st.st_mtime)}")
+    return f"source {source.resolve()}\n" + "\n".join(parts) + "\n"
+
+
+def _missing(source: Path) -> list[str]:
+    return [name for name in REQUIRED_FILES if not (source / name).is_file()]
+
+
+def _copy_database(source: Path, target: Path) -> None:
+    """Copy the database files and the lexnames table (the source's own, else the shipped one)."""
+    target.mkdir(parents=True)
+    for name in REQUIRED_FILES:
+        shutil.copyfile(source / name, target / name)
+    lexnames = source / "lexnames"
+    if lexnames.is_file():
+        shutil.copyfile(lexnames, target / "lexnames")
+    else:
+        shipped = resources.files("tabula.language") / "data" / "lexnames"
+        (target / "lexnames").write_bytes(shipped.read_bytes())
+
+
+def provision(source: Path, base: Path) -> Path:
+    """Copy WordNet from ``source`` into ``base/nltk_data/corpora/wordnet`` (once) and return that folder.
+
+    A complete copy of the same source is reused. The copy is built in a sibling folder and renamed
+    into place, so an interrupted run leaves nothing half-written.
+    """
+    target = _corpus_dir(base)
+    missing = _missing(source)
+    if missing:
+        if (target / STAMP).is_file():
+            _register(base)
+            return target
+        raise LanguageError(f"{INSTALL_HINT} ({source} lacks {', '.join(missing)})")
+    signature = _signature(source)
+    stamp = target / STAMP
+    if not (stamp.is_file() and stamp.read_text(encoding="utf-8") == signature):
+        _replace_copy(source, target, signature)
+    _register(base)
+    return target
+
+
+def _replace_copy(source: Path, target: Path, signature: str) -> None:
+    building = target.with_name(f"{target.name}.building-{os.getpid()}")
+    try:
+        shutil.rmtree(building, ignore_errors=True)
+        _copy_database(source, building)
+        (building / STAMP).write_text(signature, encoding="utf-8")
+        shutil.rmtree(target, ignore_errors=True)
+        os.replace(building, target)
+    except OSError as exc:
+        shutil.rmtree(building, ignore_errors=True)
+        raise LanguageError(f"cannot provision WordNet into {target}: {exc}") from None
+
+
+def locate_wordnet(source: Path | None = None, base: Path | None = None) -> Any:
+    """The WordNet corpus root to read: nltk's own, else Tabula's (provisioned copy); LanguageError if none."""
+    found = nltk_wordnet_root()
+    if found is not None:
+        return found
+    base = data_dir() if base is None else base
+    source = source_dir() if source is None else source
+    if (_corpus_dir(base) / STAMP).is_file() and not source.is_dir():
+        _register(base)
+        return _corpus_dir(base)
+    if not source.is_dir():
+        raise LanguageError(INSTALL_HINT)
+    return provision(source, base)
+
+
+def _verb_reader_class() -> type:
+    """A WordNetCorpusReader that loads only the verb index and exceptions (the parser reads no other part)."""
+    from nltk.corpus.reader.wordnet import ADJ, ADJ_SAT, ADV, NOUN, VERB, WordNetCorpusReader
+
+    class VerbWordNet(WordNetCorpusReader):
+        """WordNet 3.0, verbs only: a fraction of the full reader's start-up time."""
+
+        _FILEMAP = {VERB: "verb"}
+
+        def _scan_satellites(self) -> None:
+            self.satellite_offsets = set()
+
+        def _load_exception_map(self) -> None:
+            with self.open("verb.exc") as fp:
+                self._exception_map[VERB] = {t[0]: t[1:] for t in (line.split() for line in fp) if t}
+            for pos in (NOUN, ADJ, ADV, ADJ_SAT):
+                self._exception_map[pos] = {}
+
+        def map_wn(self, version: str = "wordnet") -> None:
+            return None  # the data is WordNet 3.0 itself: nothing to map
+
+    return VerbWordNet
+
+
+def open_wordnet(root: Any) -> Any:
+    """An nltk WordNet reader over ``root`` (verbs only, or the full reader if this nltk differs)."""
+    from nltk.corpus.reader.wordnet import WordNetCorpusReader, WordNetError
+
+    if isinstance(root, Path):
+        root = str(root)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "multilingual functions are not available": we use none
+        try:
+            try:
+                return _verb_reader_class()(root, None)
+            except (AttributeError, KeyError, TypeError):
+                return WordNetCorpusReader(root, None)
+        except (OSError, ValueError, LookupError, WordNetError) as exc:
+            raise LanguageError(f"cannot read WordNet at {root}: {exc}") from None
+
+
+@functools.cache
+def load_wordnet() -> Any:
+    """The process-wide WordNet reader, found or provisioned on first use (LanguageError if none)."""
+    try:
+        import nltk  # noqa: F401
+    except ImportError:
+        raise LanguageError("nltk is not installed: pip install nltk") from None
+    return open_wordnet(locate_wordnet())

@@ -1,0 +1,73 @@
+"""Programs: the finite automaton a robot executes, assembled from the recordings' traces.
+
+States are visits (a location with its actions) plus one ``start`` state where the robot is
+before anything happens. A transition is unlabelled (the next step follows when the previous
+one ends) or labelled with an event (a trigger such as ``when_approach`` or hearing speech).
+Each recording keeps the part of the program it contributed, so the program can be printed
+per recording (the original system's format) and recordings can be replaced.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from tabula.model.domain import Frozen
+from tabula.model.hints import ActionCall
+from tabula.model.trace import GroundAction
+
+__all__ = ["ProgramState", "Transition", "RecordingPart", "Program", "START"]
+
+START = "start"
+"""Id of the state the robot is in before the program's first step."""
+
+
+class ProgramState(Frozen):
+    """A visit: the robot moves to ``location`` and performs ``actions`` in order."""
+
+    id: str
+    location: str
+    actions: tuple[GroundAction, ...] = ()
+    recording: int = Field(ge=-1)  # -1 for the start state
+
+
+class Transition(Frozen):
+    """A step from one state to the next, guarded by ``event`` when it has one."""
+
+    source: str
+    target: str
+    event: ActionCall | None = None
+
+
+class RecordingPart(Frozen):
+    """What one recording contributed: its visits in order and how they connect."""
+
+    index: int = Field(ge=0)
+    kind: Literal["main", "branch"]
+    start: str  # the sketch's start point ("from")
+    source: str  # the state it hangs from
+    trigger: ActionCall | None = None
+    visits: tuple[str, ...]  # state ids of its first visits, in trace order
+    loop_to: str | None = None  # state id the lasso closes at
+    rejoins: str | None = None  # state id of an earlier recording it enters at the end
+    utterance: str = ""
+
+
+class Program(Frozen):
+    """A program automaton; :mod:`tabula.program` builds, renders and simulates it."""
+
+    domain: str
+    states: tuple[ProgramState, ...]
+    transitions: tuple[Transition, ...]
+    recordings: tuple[RecordingPart, ...]
+    initial: str = START
+
+    def state(self, state_id: str) -> ProgramState:
+        for s in self.states:
+            if s.id == state_id:
+                return s
+        raise KeyError(state_id)
+
+    def outgoing(self, state_id: str) -> tuple[Transition, ...]:
+        return tuple(t for t in self.transitions if t.source == state_id)

@@ -1,0 +1,73 @@
+"""Folding traces into program states and attaching recordings as branches."""
+
+from __future__ import annotations
+
+from tabula.errors import InputError
+from tabula.model import ActionCall, GroundAction, Trace
+from tabula.model.program import START, Program, ProgramState, RecordingPart, Transition
+
+__all__ = ["Visit", "first_visits", "attach"]
+
+Visit = tuple[str, tuple[GroundAction, ...]]
+
+
+def first_visits(trace: Trace, move_action: str) -> list[Visit]:
+    """The first visits of a trace as (location, actions); replays and a final rejoin are dropped."""
+    visits: list[tuple[str, list[GroundAction]]] = []
+    for a in trace.actions:
+        if a.action == move_action:
+            visits.append((a.args[0], []))  # type: ignore[arg-type]
+        else:
+            visits[-1][1].append(a)
+    return [(loc, tuple(acts)) for loc, acts in visits[: trace.first_visits]]
+
+
+def _source_state(program: Program | None, start: str, index: int) -> str:
+    """The existing state an attached recording hangs from: the latest state at its start point."""
+    if program is None:
+        return START
+    for state in reversed(program.states):
+        if state.location == start:
+            return state.id
+    if start == program.state(START).location:
+        return START
+    known = sorted({s.location for s in program.states if s.id != START})
+    raise InputError(
+        f"recordings[{index}].sketch[0]", start,
+        f"an attached recording must start at a location of the program so far ({', '.join(known)})",
+    )
+
+
+def attach(
+    program: Program | None,
+    domain: str,
+    index: int,
+    start: str,
+    trace: Trace,
+    trigger: ActionCall | None,
+    move_action: str,
+    utterance: str = "",
+) -> Program:
+    """The program with one more recording: the main one (``program`` None) or a branch."""
+    states = list(program.states) if program else [ProgramState(id=START, location=start, recording=-1)]
+    transitions = list(program.transitions) if program else []
+    source = _source_state(program, start, index)
+    visits = first_visits(trace, move_action)
+    ids = [f"r{index}v{i}" for i in range(len(visits))]
+    for state_id, (location, actions) in zip(ids, visits):
+        states.append(ProgramState(id=state_id, location=location, actions=actions, recording=index))
+    loop_to = ids[trace.loop_start] if trace.loop_start is not None else None
+    rejoins = None
+    if trace.rejoins and program is not None:
+        target = trace.actions[-1].args[0]
+        rejoins = next(s.id for s in program.states if s.location == target and s.id != START)
+    chain = [source, *ids, *([rejoins] if rejoins else []), *([loop_to] if loop_to else [])]
+    transitions.extend(
+        Transition(source=a, target=b, event=trigger if i == 0 else None) for i, (a, b) in enumerate(zip(chain, chain[1:]))
+    )
+    part = RecordingPart(
+        index=index, kind="main" if program is None else "branch", start=start, source=source, trigger=trigger,
+        visits=tuple(ids), loop_to=loop_to, rejoins=rejoins, utterance=utterance,
+    )
+    parts = (program.recordings if program else ()) + (part,)
+    return Program(domain=domain, states=tuple(states), transitions=tuple(transitions), recordings=parts)
