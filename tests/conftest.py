@@ -327,7 +327,8 @@ BAD_INPUTS: list = [
                  lambda d: _action("put", d)["preconditions"].update(carryingItem={"param": "thing"}))}),
     BadInput("domain-duplicate-catalog-entry", "example:groceries", _native_with_domain,
              DomainError, "domain.catalog", "kitchen", "duplicate name",
-             files={"broken.json": _bad_domain(lambda d: d["catalog"].append({"name": "kitchen", "categories": ["room"]}))}),
+             files={"broken.json": _bad_domain(
+                 lambda d: d["catalog"].append({"name": "kitchen", "categories": ["room"]}))}),
     BadInput("domain-missing-state", "example:groceries", _native_with_domain,
              DomainError, "domain.state", None, "missing field",
              files={"broken.json": _bad_domain(lambda d: d.pop("state"))}),

@@ -69,7 +69,43 @@ def test_error_names_the_bad_file_among_several(run_cli, mutated_case):
     bad = mutated_case("example:groceries", lambda d: d.update(domain="moon"), name="moon.json")
     result = run_cli("validate", EXAMPLES[0], bad)
     assert result.code == 2
-    assert str(bad) in result.err[0] or "moon.json" in result.err[0]
+    assert result.out == []
+    assert result.err == [f"{ERROR_PREFIX}{bad}: domain: unknown domain; known: home, hospital, office, store "
+                          f"(got 'moon')"]
+
+
+def test_error_of_a_single_file_is_not_prefixed_with_its_path(run_cli, mutated_case):
+    bad = mutated_case("example:groceries", lambda d: d.update(domain="moon"), name="moon.json")
+    result = run_cli("validate", bad)
+    assert result.code == 2
+    assert result.err == [f"{ERROR_PREFIX}domain: unknown domain; known: home, hospital, office, store (got 'moon')"]
+
+
+def test_first_bad_file_among_several_is_reported(run_cli, mutated_case, write_case):
+    moon = mutated_case("example:groceries", lambda d: d.update(domain="moon"), name="moon.json")
+    broken = write_case("{not json", "broken.json")
+    result = run_cli("validate", EXAMPLES[0], broken, moon)
+    assert result.code == 2
+    assert len(result.err) == 1
+    assert result.err[0].startswith(f"{ERROR_PREFIX}{broken}: case: not JSON: ")
+
+
+def test_summary_uses_the_singular_for_one(run_cli, write_case):
+    path = write_case({"format": "tabula-case/1", "domain": "home",
+                       "world": {"regions": [{"name": "garage", "objects": ["car"]}]},
+                       "recordings": [{"sketch": ["garage"]}]}, "one.json")
+    result = run_cli("validate", path)
+    assert result.code == 0, result.err
+    assert result.out == [f"{path}: ok: domain home, 1 region, 1 object, 1 recording"]
+
+
+def test_summary_counts_nested_objects(run_cli, write_case):
+    path = write_case({"format": "tabula-case/1", "domain": "home",
+                       "world": {"regions": ["home base", {"name": "garage", "objects": [
+                           {"name": "car", "objects": ["groceries", {"name": "bag", "objects": ["milk"]}]}]}]},
+                       "recordings": [{"sketch": ["home base"]}, {"sketch": ["garage"]}]}, "nested.json")
+    result = run_cli("validate", path)
+    assert result.out == [f"{path}: ok: domain home, 2 regions, 4 objects, 2 recordings"]
 
 
 def test_bad_input_exit_status_and_one_line(run_cli, bad_input):
@@ -91,6 +127,11 @@ def test_bad_input_exit_status_and_one_line(run_cli, bad_input):
     assert value is None or repr(value) in line or str(value) in line, f"{value!r} not named in {line!r}"
     assert bad_input.spec.message in line
     assert len(line) <= MAX_LINE, f"{len(line)} characters: {line[:200]}..."
+    # among several files, the same error with the field prefixed by the bad file's path
+    several = run_cli("validate", EXAMPLES[0], bad_input.path)
+    assert several.code == 2
+    assert several.out == []
+    assert several.err == [f"{ERROR_PREFIX}{bad_input.path}: {expected}"]
 
 
 def test_missing_file(run_cli, tmp_path: Path):

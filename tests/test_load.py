@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from conftest import EXAMPLES, EXAMPLES_DIR, REFERENCE, REFERENCE_CASES, REPO, SHIPPED_DOMAINS
-from tabula.errors import CaseFormatError, DomainError, InputError, TabulaError
+from tabula.errors import CaseFormatError, DomainError, InputError, SketchError, TabulaError
 from tabula.model import Case, PolylineSketch, RegionSketch
 from tabula.model.load import (
     DOMAIN_ALIASES,
@@ -244,6 +244,41 @@ def test_native_domain_file_relative_to_case(tmp_path: Path):
     assert case.domain.entities_of("room") == ("den",)
 
 
+def test_native_case_may_carry_a_schema_key(write_case):
+    case = load_case(write_case(native(**{"$schema": "../docs/case.schema.json"})))
+    assert case == parse_case(native(), name="case")
+
+
+def test_legacy_domain_file_relative_to_case(mutated_case, tmp_path: Path, monkeypatch):
+    (tmp_path / "cases").mkdir()
+    (tmp_path / "cases" / "mini.json").write_text(json.dumps({"name": "mini", "extends": "home"}))
+    path = mutated_case("T1_groceries", lambda d: d.update(domain_name="mini.json"), name="cases/T1.json")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)
+    case = load_case(path)
+    assert case.domain.name == "mini"
+    assert case.domain.actions == load_domain("home").actions
+
+
+def test_legacy_missing_domain_file_names_the_resolved_path(mutated_case, tmp_path: Path):
+    path = mutated_case("T1_groceries", lambda d: d.update(domain_name="absent.json"))
+    with pytest.raises(InputError) as info:
+        load_case(path)
+    assert (info.value.field, info.value.value, info.value.message) == (
+        "domain", str(tmp_path / "absent.json"), "no such file"
+    )
+
+
+def test_bad_polyline_point_is_a_sketch_error_naming_the_point():
+    """The parts of the report that are right today (the key the field names is a known bug, see conftest)."""
+    with pytest.raises(SketchError) as info:
+        parse_case(native(recordings=[{"sketch": {"polyline": [[0, 0], [1]]}}]))
+    error = info.value
+    assert (error.value, error.message) == (None, "missing field")
+    assert error.field.startswith("recordings[0].sketch.") and error.field.endswith("[1][1]")
+
+
 def test_native_duplicate_key_rejected(write_case):
     text = json.dumps(native()).replace('"domain": "home"', '"domain": "home", "domain": "office"')
     with pytest.raises(CaseFormatError) as info:
@@ -274,7 +309,7 @@ def test_bad_input_raises_the_right_error(bad_input):
     with pytest.raises(TabulaError) as info:
         load_case(bad_input.path)
     error = info.value
-    assert isinstance(error, spec.error), f"{type(error).__name__}: {error}"
+    assert type(error) is spec.error, f"{type(error).__name__}: {error}"
     assert bad_input.field_matches(error.field), f"field {error.field!r}, expected {spec.field!r}"
     assert error.value == bad_input.value, f"value {error.value!r}, expected {bad_input.value!r}"
     assert spec.message in error.message
@@ -383,45 +418,97 @@ def _grab(data: dict) -> dict:
     return next(a for a in data["actions"] if a["name"] == "grab")
 
 
-def test_domain_undefined_state_variable(tmp_path: Path):
-    path = _write_domain(tmp_path, lambda d: _grab(d)["preconditions"].update(holding=True))
+def _domain_error(path: str) -> tuple[str, object, str]:
     with pytest.raises(DomainError) as info:
         load_domain(path)
-    assert info.value.field.startswith("domain")
-    assert "undefined state variable 'holding'" in info.value.message
+    assert type(info.value) is DomainError
+    assert "\n" not in str(info.value)
+    return info.value.field, info.value.value, info.value.message
+
+
+def test_domain_undefined_state_variable(tmp_path: Path):
+    path = _write_domain(tmp_path, lambda d: _grab(d)["preconditions"].update(holding=True))
+    assert _domain_error(path) == ("domain.actions[grab].preconditions", "holding", "undefined state variable")
+
+
+def test_domain_undefined_state_variable_in_postconditions(tmp_path: Path):
+    path = _write_domain(tmp_path, lambda d: _grab(d)["postconditions"].update(holding=True))
+    assert _domain_error(path) == ("domain.actions[grab].postconditions", "holding", "undefined state variable")
 
 
 def test_domain_paramref_to_missing_parameter(tmp_path: Path):
     path = _write_domain(tmp_path, lambda d: _grab(d)["postconditions"].update(carryingItem={"param": "thing"}))
-    with pytest.raises(DomainError) as info:
-        load_domain(path)
-    assert info.value.field.startswith("domain.actions")
-    assert "unknown parameter 'thing'" in info.value.message
+    assert _domain_error(path) == (
+        "domain.actions[grab].postconditions.carryingItem", "thing", "refers to an unknown parameter of grab"
+    )
 
 
 def test_domain_wrong_value_type(tmp_path: Path):
     path = _write_domain(tmp_path, lambda d: _grab(d)["preconditions"].update(canTravel="yes"))
-    with pytest.raises(DomainError, match="canTravel"):
-        load_domain(path)
+    assert _domain_error(path) == ("domain.actions[grab].preconditions.canTravel", "yes", "must be true or false")
 
 
 def test_domain_missing_move_action(tmp_path: Path):
     path = _write_domain(tmp_path, lambda d: d.update(move_action="teleport"))
-    with pytest.raises(DomainError, match="teleport"):
-        load_domain(path)
+    assert _domain_error(path) == ("domain.move_action", "teleport", "not among the actions")
 
 
 def test_domain_duplicate_catalog_entry(tmp_path: Path):
     path = _write_domain(tmp_path, lambda d: d["catalog"].append({"name": "kitchen", "categories": ["room"]}))
-    with pytest.raises(DomainError, match="duplicate catalog entity name 'kitchen'"):
-        load_domain(path)
+    assert _domain_error(path) == ("domain.catalog", "kitchen", "duplicate name")
+
+
+def test_domain_bad_initial_value(tmp_path: Path):
+    def mutate(d):
+        next(v for v in d["state"] if v["name"] == "canTravel")["initial"] = "yes"
+
+    path = _write_domain(tmp_path, mutate)
+    assert _domain_error(path) == ("domain.state[canTravel].initial", "yes", "a bool variable needs true or false")
+
+
+def test_domain_wrong_type_names_the_position(tmp_path: Path):
+    path = _write_domain(tmp_path, lambda d: d["state"][1].update(type="int"))
+    field, value, message = _domain_error(path)
+    assert (field, value) == ("domain.state[1].type", "int")
+    assert message.startswith("Input should be 'bool' or 'entity'")
 
 
 def test_domain_without_state_or_extends(tmp_path: Path):
     path = _write_domain(tmp_path, lambda d: d.pop("state"))
-    with pytest.raises(DomainError) as info:
-        load_domain(path)
-    assert info.value.field == "domain.state"
+    assert _domain_error(path) == ("domain.state", None, "missing field")
+
+
+def _parent_domain(tmp_path: Path) -> None:
+    """A parent domain whose every field differs from the defaults."""
+    data = json.loads((REPO / "domains" / "home.json").read_text())
+    data.update(name="parent", description="the parent", abstract_categories=["content"], move_action="goTo",
+                location_variable="where", carry_variable="hand")
+    data["state"] += [{"name": "where", "type": "entity", "initial": "home base"},
+                      {"name": "hand", "type": "entity", "initial": ""}]
+    data["actions"].append({"name": "goTo", "types": ["command"], "params": [{"name": "to", "category": "location"}],
+                            "postconditions": {"where": {"param": "to"}}})
+    (tmp_path / "parent.json").write_text(json.dumps(data))
+
+
+def test_extends_inherits_every_field_but_name_and_description(tmp_path: Path):
+    _parent_domain(tmp_path)
+    parent = load_domain(str(tmp_path / "parent.json"))
+    (tmp_path / "child.json").write_text(json.dumps({"name": "child", "extends": "parent.json"}))
+    child = load_domain(str(tmp_path / "child.json"))
+    assert (child.name, child.description) == ("child", "")
+    assert child.model_dump(exclude={"name", "description"}) == parent.model_dump(exclude={"name", "description"})
+    assert (child.move_action, child.location_variable, child.carry_variable) == ("goTo", "where", "hand")
+    assert child.abstract_categories == ("content",)
+
+
+def test_extends_a_field_the_child_gives_replaces_the_parents(tmp_path: Path):
+    _parent_domain(tmp_path)
+    (tmp_path / "child.json").write_text(json.dumps({"name": "child", "extends": "parent.json",
+                                                     "description": "mine", "abstract_categories": ["narrative"]}))
+    child = load_domain(str(tmp_path / "child.json"))
+    assert child.description == "mine"
+    assert child.abstract_categories == ("narrative",)
+    assert child.move_action == "goTo" and child.carry_variable == "hand"
 
 
 def test_domain_file_not_json(tmp_path: Path):
@@ -543,6 +630,7 @@ def test_formats_doc_lists_the_error_messages():
     doc = (REPO / "docs" / "formats.md").read_text(encoding="utf-8")
     for message in ("missing field", "not JSON", "unknown region", "unknown domain", "empty sketch",
                     "duplicate region name", "unknown case format", "unknown field", "penalty must not be negative",
-                    "undefined state variable", "refers to unknown parameter"):
+                    "undefined state variable", "refers to an unknown parameter", "duplicate name in the world",
+                    "unknown penalty"):
         assert message in doc, message
     assert re.search(r"exit status 2", doc)

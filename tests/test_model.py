@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pydantic import ValidationError
 
-from tabula.errors import DomainError, InputError, SketchError, TabulaError
+from tabula.errors import DomainError, InputError, SketchError, TabulaError, WorldError
 from tabula.model import (
     ActionSchema,
     Case,
@@ -126,10 +126,26 @@ def test_with_objects_new_container_becomes_a_region(world: World):
     assert not grown.placed_by_user("toy")
 
 
-def test_with_objects_inside_an_object_created_in_the_same_call(world: World):
-    grown = world.with_objects((("box", "kitchen"), ("ball", "box")))
+@pytest.mark.parametrize("created", [
+    (("box", "kitchen"), ("ball", "box"), ("marble", "ball")),
+    (("marble", "ball"), ("ball", "box"), ("box", "kitchen")),
+], ids=["containers-first", "containers-last"])
+def test_with_objects_inside_an_object_created_in_the_same_call(world: World, created):
+    grown = world.with_objects(created)
     assert grown.container_of("box") == "kitchen"
     assert grown.container_of("ball") == "box"
+    assert grown.container_of("marble") == "ball"
+    assert grown.region_names == world.region_names, "a container created in the call is not a new region"
+    assert grown.region("kitchen").objects[1] == WorldObject(name="box", placed_by="synthesis", objects=(
+        WorldObject(name="ball", placed_by="synthesis", objects=(WorldObject(name="marble", placed_by="synthesis"),)),))
+    assert grown.objects_inside("kitchen") == ("cabinets", "box", "ball", "marble")
+
+
+def test_with_objects_inside_an_object_created_in_a_new_region(world: World):
+    grown = world.with_objects((("ball", "box"), ("box", "bedroom")))
+    assert grown.region_names == (*world.region_names, "bedroom")
+    assert grown.container_of("box") == "bedroom" and grown.container_of("ball") == "box"
+    assert grown.names.count("box") == 1
 
 
 def test_placed_by_user():
@@ -142,18 +158,30 @@ def test_placed_by_user():
 
 
 @pytest.mark.parametrize(
-    "regions",
+    "regions, duplicate",
     [
-        (Region(name="a"), Region(name="a")),
-        (Region(name="a", objects=(WorldObject(name="x"),)), Region(name="b", objects=(WorldObject(name="x"),))),
-        (Region(name="a", objects=(WorldObject(name="b"),)), Region(name="b")),
-        (Region(name="a", objects=(WorldObject(name="x", objects=(WorldObject(name="x"),)),)),),
+        ((Region(name="a"), Region(name="a")), "a"),
+        ((Region(name="a", objects=(WorldObject(name="x"),)), Region(name="b", objects=(WorldObject(name="x"),))),
+         "x"),
+        ((Region(name="a", objects=(WorldObject(name="b"),)), Region(name="b")), "b"),
+        ((Region(name="a", objects=(WorldObject(name="x", objects=(WorldObject(name="x"),)),)),), "x"),
     ],
     ids=["regions", "objects", "region-and-object", "nested"],
 )
-def test_world_names_are_unique(regions):
-    with pytest.raises(ValidationError, match="duplicate name"):
+def test_world_names_are_unique(regions, duplicate):
+    with pytest.raises(WorldError) as info:
         World(regions=regions)
+    error = info.value
+    assert (error.field, error.value) == ("regions", duplicate)
+    assert error.message == "duplicate name in the world (regions and objects share one namespace)"
+    assert isinstance(error, InputError)
+
+
+def test_world_names_are_unique_through_model_validate():
+    """A validator's WorldError is not wrapped into pydantic's ValidationError, however the model is built."""
+    with pytest.raises(WorldError) as info:
+        World.model_validate({"regions": [{"name": "a", "objects": [{"name": "b"}]}, {"name": "b"}]})
+    assert (info.value.field, info.value.value) == ("regions", "b")
 
 
 def test_empty_names_are_rejected():
@@ -244,45 +272,82 @@ def test_minimal_domain_is_valid():
     assert d.variables["busy"].initial is None
 
 
+def _move(**kw) -> ActionSchema:
+    return ActionSchema(name="moveTo", types=("command",), params=(Parameter(name="to", category="l"),), **kw)
+
+
 @pytest.mark.parametrize(
-    "changes, message",
+    "changes, field, value, message",
     [
-        ({"actions": (ActionSchema(name="moveTo", types=("command",), params=(Parameter(name="to", category="l"),),
-                                   preconditions={"holding": True}),)}, "undefined state variable 'holding'"),
-        ({"actions": (ActionSchema(name="moveTo", types=("command",), params=(Parameter(name="to", category="l"),),
-                                   preconditions={"busy": ParamRef(param="to")}),)}, "is bool"),
-        ({"actions": (ActionSchema(name="moveTo", types=("command",), params=(Parameter(name="to", category="l"),),
-                                   preconditions={"busy": "yes"}),)}, "must be true or false"),
-        ({"actions": (ActionSchema(name="moveTo", types=("command",), params=(Parameter(name="to", category="l"),),
-                                   postconditions={"currLocation": True}),)}, "must be an entity name"),
+        ({"actions": (_move(preconditions={"holding": True}),)},
+         "actions[moveTo].preconditions", "holding", "undefined state variable"),
+        ({"actions": (_move(postconditions={"holding": ""}),)},
+         "actions[moveTo].postconditions", "holding", "undefined state variable"),
+        ({"actions": (_move(preconditions={"busy": ParamRef(param="to")}),)},
+         "actions[moveTo].preconditions.busy", "to", "a bool variable cannot take a parameter"),
+        ({"actions": (_move(preconditions={"busy": "yes"}),)},
+         "actions[moveTo].preconditions.busy", "yes", "must be true or false"),
+        ({"actions": (_move(postconditions={"currLocation": True}),)},
+         "actions[moveTo].postconditions.currLocation", True, "must be an entity name"),
         ({"actions": (ActionSchema(name="go", types=("command",), params=(Parameter(name="to", category="l"),)),)},
-         "move action 'moveTo'"),
-        ({"actions": (ActionSchema(name="moveTo", types=("command",)),)}, "exactly one parameter"),
-        ({"location_variable": "where"}, "'where' is not declared"),
-        ({"carry_variable": "hand"}, "'hand' is not declared"),
+         "move_action", "moveTo", "not among the actions"),
+        ({"actions": (ActionSchema(name="moveTo", types=("command",)),)},
+         "move_action", "moveTo", "the move action must take exactly one parameter"),
+        ({"location_variable": "where"}, "state", "where", "state variable is not declared"),
+        ({"carry_variable": "hand"}, "state", "hand", "state variable is not declared"),
         ({"catalog": (Entity(name="a", categories=("x",)), Entity(name="a", categories=("y",)))},
-         "duplicate catalog entity name 'a'"),
+         "catalog", "a", "duplicate name"),
         ({"state": (StateVariable(name="currLocation", type="entity"), StateVariable(name="currLocation", type="bool"),
-                    StateVariable(name="carryingItem", type="entity"))}, "duplicate state variable"),
+                    StateVariable(name="carryingItem", type="entity"))}, "state", "currLocation", "duplicate name"),
+        ({"actions": (_move(), _move())}, "actions", "moveTo", "duplicate name"),
     ],
-    ids=["undefined-variable", "paramref-on-bool", "bool-value", "entity-value", "no-move-action",
-         "move-arity", "location-variable", "carry-variable", "duplicate-entity", "duplicate-variable"],
+    ids=["undefined-variable", "undefined-variable-post", "paramref-on-bool", "bool-value", "entity-value",
+         "no-move-action", "move-arity", "location-variable", "carry-variable", "duplicate-entity",
+         "duplicate-variable", "duplicate-action"],
 )
-def test_domain_validation(changes, message):
-    with pytest.raises(ValidationError, match=message):
+def test_domain_validation(changes, field, value, message):
+    with pytest.raises(DomainError) as info:
         _domain(**changes)
+    error = info.value
+    assert (error.field, error.value, error.message) == (field, value, message)
+    assert type(error.value) is type(value), "True is not reported as 1"
+
+
+def test_domain_validation_through_model_validate():
+    """Built from plain data, a nested action's bad reference is still a DomainError, not a ValidationError."""
+    data = _domain().model_dump(mode="json")
+    data["actions"][0]["postconditions"] = {"currLocation": {"param": "where"}}
+    with pytest.raises(DomainError) as info:
+        Domain.model_validate(data)
+    assert (info.value.field, info.value.value, info.value.message) == (
+        "actions[moveTo].postconditions.currLocation", "where", "refers to an unknown parameter of moveTo"
+    )
 
 
 def test_paramref_to_missing_parameter():
-    with pytest.raises(ValidationError, match="refers to unknown parameter 'thing'"):
+    with pytest.raises(DomainError) as info:
         ActionSchema(name="grab", types=("command",), params=(Parameter(name="item", category="grabbable"),),
                      postconditions={"carryingItem": ParamRef(param="thing")})
+    assert (info.value.field, info.value.value, info.value.message) == (
+        "actions[grab].postconditions.carryingItem", "thing", "refers to an unknown parameter of grab"
+    )
+
+
+def test_paramref_to_missing_parameter_in_preconditions():
+    with pytest.raises(DomainError) as info:
+        ActionSchema(name="put", types=("command",), params=(Parameter(name="item", category="grabbable"),),
+                     preconditions={"carryingItem": ParamRef(param="thing")})
+    assert (info.value.field, info.value.value) == ("actions[put].preconditions.carryingItem", "thing")
 
 
 def test_action_schema_validation():
-    with pytest.raises(ValidationError, match="duplicate parameter names"):
+    with pytest.raises(DomainError) as info:
         ActionSchema(name="put", types=("command",), params=(Parameter(name="x", category="a"),
                                                              Parameter(name="x", category="b")))
+    assert (info.value.field, info.value.value, info.value.message) == (
+        "actions[put].params", ["x", "x"], "duplicate parameter names"
+    )
+    # pure type errors are still pydantic's
     with pytest.raises(ValidationError):
         ActionSchema(name="put", types=())
     with pytest.raises(ValidationError):
@@ -290,10 +355,16 @@ def test_action_schema_validation():
 
 
 def test_state_variable_initial_type():
-    with pytest.raises(ValidationError, match="is bool"):
+    with pytest.raises(DomainError) as info:
         StateVariable(name="b", type="bool", initial="yes")
-    with pytest.raises(ValidationError, match="holds an entity"):
+    assert (info.value.field, info.value.value, info.value.message) == (
+        "state[b].initial", "yes", "a bool variable needs true or false"
+    )
+    with pytest.raises(DomainError) as info:
         StateVariable(name="e", type="entity", initial=True)
+    assert (info.value.field, info.value.value, info.value.message) == (
+        "state[e].initial", True, "an entity variable needs an entity name"
+    )
     with pytest.raises(ValidationError):
         StateVariable(name="n", type="int")
 

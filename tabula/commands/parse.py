@@ -10,6 +10,7 @@ from tabula.model.hints import Clause, Hints
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """UTTERANCE [--domain NAME] [--case CASE] [--format text|json] [--no-wordnet]."""
     parser.add_argument("utterance", help="what the person said, e.g. 'put the toys in the chest'")
     parser.add_argument("--domain", help="domain name or domain file (default: the case's domain, else home)")
     parser.add_argument("--case", help="case file whose world (and domain) to use")
@@ -20,6 +21,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Parse the utterance and print its hints."""
     from tabula.language import Parser
     from tabula.model.load import load_case, load_domain
 
@@ -47,6 +49,7 @@ def render_text(hints: Hints) -> str:
 
 
 def _clause_text(number: int, clause: Clause) -> str:
+    """The text block of one clause."""
     lines = [f"clause {number} ({clause.kind}): {clause.text}"]
     if clause.trigger is not None:
         lines.append(f"  trigger: {clause.trigger.describe()}")

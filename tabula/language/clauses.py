@@ -108,7 +108,8 @@ class SentenceReader:
             return self.tokens[i].norm
         return None
 
-    def is_comma(self, i: int) -> bool:
+    def is_punct(self, i: int) -> bool:
+        """True for a punctuation token (a comma or colon: sentence marks are already gone)."""
         return 0 <= i < len(self.tokens) and self.tokens[i].kind == "punct"
 
     def verb_at(self, i: int) -> str | None:
@@ -121,9 +122,11 @@ class SentenceReader:
         return self._lex.base_form(word)
 
     def _is_base(self, i: int, verb: str | None) -> bool:
+        """True when the token at ``i`` is the verb in its base (imperative) form."""
         return verb is not None and self.word(i) == verb
 
     def _adjacent_particle(self, i: int, verb: str, limit: int) -> str | None:
+        """The particle right after the verb when the two form a known phrasal verb."""
         particle = self.word(i + 1)
         if i + 1 < limit and particle in PARTICLES and self._lex.is_phrase(verb, particle):
             return particle
@@ -138,10 +141,12 @@ class SentenceReader:
         return verb if self._lex.actions(verb, particle, "command") else None
 
     def _lemma_command_at(self, i: int) -> bool:
+        """True for a base-form verb that a command action lists among its lemmas."""
         verb = self.verb_at(i)
         return self._is_base(i, verb) and self._lex.in_lemma_list(verb, "command")
 
     def is_auxiliary(self, i: int) -> bool:
+        """True for an auxiliary or copula: is, can, I'm."""
         token = self.tokens[i] if 0 <= i < len(self.tokens) else None
         if token is None or not token.is_word:
             return False
@@ -156,23 +161,24 @@ class SentenceReader:
         if not length or (self.word(i), self.word(i + 1)) in SEQUENCE_FILLERS or self._asked(i):
             return 0
         for j in range(i + length, len(self.tokens)):
-            if self.is_comma(j):
+            if self.is_punct(j):
                 return 0
             if self.is_auxiliary(j) or self.verb_at(j):
                 return length
         return 0
 
     def _opener_words(self, i: int) -> int:
+        """How many words of an opener stand at ``i``, verb or no verb."""
         for words in MULTIWORD_SUBORDINATORS:
             if tuple(self.word(i + k) for k in range(len(words))) == words:
                 return len(words)
         return 1 if self.word(i) in SUBORDINATORS else 0
 
     def _asked(self, i: int) -> bool:
-        """ "ask (them) if ..." is what is asked, not a condition."""
-        if self.word(i) not in _ASK_CLAUSE:
-            return False
-        return self.verb_at(i - 1) == "ask" or (self.word(i - 1) in ADDRESSEES and self.verb_at(i - 2) == "ask")
+        """ "say when you are ready", "ask (them) if ...": what is said, not a condition."""
+        if self.verb_at(i - 1) in SAY_VERBS:
+            return True
+        return self.word(i) in _ASK_CLAUSE and self.word(i - 1) in ADDRESSEES and self.verb_at(i - 2) == "ask"
 
     # ------------------------------------------------------------ parts
 
@@ -208,7 +214,7 @@ class SentenceReader:
 
     def _event_verb(self, j: int) -> tuple[int | None, str | None]:
         """The event's verb after its subject: (index, base), base None for a bare auxiliary."""
-        while j < len(self.tokens) and not self.is_comma(j):
+        while j < len(self.tokens) and not self.is_punct(j):
             if self.is_auxiliary(j):
                 k = j + 1 + (self.word(j + 1) == "not")
                 verb = self.verb_at(k)
@@ -220,8 +226,9 @@ class SentenceReader:
         return None, None
 
     def _event_end(self, k: int) -> int:
+        """Where an event clause without speech ends, scanning from ``k``."""
         while k < len(self.tokens):
-            if self.is_comma(k) or self.word(k) in COMMAND_CUES or self.opener_length(k) or self.command_verb_at(k):
+            if self.is_punct(k) or self.word(k) in COMMAND_CUES or self.opener_length(k) or self.command_verb_at(k):
                 return k
             k += 1
         return k
@@ -241,15 +248,18 @@ class SentenceReader:
         return Part("command", start, end, self._verbs(heads, end))
 
     def _heads_command(self, k: int, verb: str, after_head: bool, end: int) -> bool:
+        """Whether the verb at ``k`` heads a command of its own."""
         if not after_head or self._joined(k):
             return True
         return bool(self._lex.actions(verb, self._adjacent_particle(k, verb, end), "command"))
 
     def _joined(self, k: int) -> bool:
+        """True when 'and', 'then' or a comma stands before ``k``."""
         before = self.tokens[k - 1] if k > 0 else None
         return before is not None and (before.norm in JOINERS or before.text in JOINERS)
 
     def _verbs(self, heads: list[tuple[int, str, SpeechSpan | None]], end: int) -> tuple[Verb, ...]:
+        """The command verbs, each with its argument span and particle."""
         verbs = []
         for n, (index, base, speech) in enumerate(heads):
             span_end = heads[n + 1][0] if n + 1 < len(heads) else end
@@ -295,6 +305,7 @@ class SentenceReader:
         return self._speech_from(s, limit, event, narrative_check=verb in ADDRESS_VERBS and verb not in SAY_VERBS)
 
     def _speech_from(self, s: int, limit: int, event: bool, narrative_check: bool) -> SpeechSpan | None:
+        """The speech starting at ``s``: a quote, or words up to where speech ends."""
         while s < limit and (self.word(s) in SPEECH_OPENERS or (self.tokens[s].text in SPEECH_OPENERS)):
             s += 1
         if s < limit and self.tokens[s].kind == "quote":
@@ -317,11 +328,13 @@ class SentenceReader:
         return None
 
     def _narrative(self, s: int, end: int) -> bool:
+        """True when 'tell <person>' is followed by a narrative, not by speech."""
         if any(self.word(k) in NARRATIVE_CUES for k in (s, s + 1) if k < end):
             return True
         return any(s <= e.start < end for e in self.entities)
 
     def _speech_end(self, s: int, limit: int, event: bool) -> int:
+        """Where unquoted speech starting at ``s`` ends."""
         for k in range(s, limit):
             token = self.tokens[k]
             if event and (token.text == "," or token.norm == "then"):
@@ -333,6 +346,7 @@ class SentenceReader:
         return limit
 
     def _command_follows(self, k: int, limit: int) -> bool:
+        """True when a lemma-listed command verb follows the joining words at ``k``."""
         while k < limit and (self.tokens[k].norm in JOINERS or self.tokens[k].text in JOINERS):
             k += 1
         return k < limit and self._lemma_command_at(k)

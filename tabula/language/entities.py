@@ -56,6 +56,7 @@ class EntityIndex:
         return self._stem(NUMBERS.get(word, word))
 
     def _add(self, name: str, categories: tuple[str, ...]) -> None:
+        """Index one name; a key already indexed keeps its first owner."""
         key = tuple(self.key(w) for w in name_words(name))
         if key and key not in self._names:  # the catalog comes first and wins
             self._names[key] = (name, categories)
@@ -75,6 +76,7 @@ class EntityIndex:
         return found
 
     def _longest_at(self, keys: list[str | None], i: int) -> EntityMatch | None:
+        """The longest name starting at word ``i``, if any."""
         for length in range(min(self._longest, len(keys) - i), 0, -1):
             window = keys[i : i + length]
             if None in window:

@@ -14,6 +14,7 @@ known collocation (so "turn off" never becomes a move through "turn").
 
 from __future__ import annotations
 
+from types import MappingProxyType
 from typing import Any, Callable, Literal
 
 from tabula.errors import DomainError
@@ -30,14 +31,14 @@ HYPERNYM_SENSES = 3
 
 Kind = Literal["command", "trigger"]
 
-_IRREGULAR = {
+_IRREGULAR = MappingProxyType({
     "brought": "bring", "took": "take", "taken": "take", "went": "go", "gone": "go", "came": "come",
     "said": "say", "told": "tell", "left": "leave", "got": "get", "gotten": "get", "drove": "drive",
     "driven": "drive", "held": "hold", "ran": "run", "saw": "see", "seen": "see", "heard": "hear",
     "gave": "give", "given": "give", "made": "make", "found": "find", "kept": "keep", "stood": "stand",
     "sat": "sit", "led": "lead", "fetched": "fetch", "caught": "catch", "threw": "throw", "spoke": "speak",
     "spoken": "speak", "began": "begin", "begun": "begin", "put": "put", "set": "set", "read": "read",
-}
+})
 
 
 def suffix_candidates(word: str) -> list[str]:
@@ -70,6 +71,7 @@ class Lexicon:
 
     @property
     def uses_wordnet(self) -> bool:
+        """False in lemma-only mode."""
         return self._load is not None
 
     def wordnet(self) -> Any | None:
@@ -79,6 +81,7 @@ class Lexicon:
         return self._wn
 
     def _synset_index(self) -> dict[int, tuple[str, ...]]:
+        """Synset offset -> actions, built on first use."""
         if self._by_synset is None:
             self._by_synset = _synset_index(self._domain, self.wordnet())
         return self._by_synset
@@ -117,6 +120,7 @@ class Lexicon:
         return self._cache[key]
 
     def _match(self, verb: str, particle: str | None, kind: Kind) -> tuple[str, ...]:
+        """The actions of the first level that matches any (phrase before bare verb)."""
         phrase = f"{verb} {particle}" if particle else None
         attempts: list[tuple[str, int]] = []
         if phrase:
@@ -132,6 +136,7 @@ class Lexicon:
         return ()
 
     def _level(self, lemma: str, level: int, kind: Kind) -> tuple[str, ...]:
+        """The actions of ``kind`` matching ``lemma`` at one level (0: lemma or sense, 1: hypernym)."""
         names: set[str] = set()
         if level == 0:
             names.update(self._by_lemma.get(lemma, ()))
@@ -145,6 +150,7 @@ class Lexicon:
         return tuple(sorted((n for n in names if self._fits(self._domain.action(n), kind)), key=order.__getitem__))
 
     def _synset_actions(self, synsets: Any) -> set[str]:
+        """The actions listing any of ``synsets``."""
         if not self.uses_wordnet:
             return set()
         index = self._synset_index()
@@ -152,6 +158,7 @@ class Lexicon:
 
     @staticmethod
     def _fits(action: ActionSchema, kind: Kind) -> bool:
+        """True when ``action`` can be used as a ``kind``."""
         return action.is_trigger if kind == "trigger" else action.is_command
 
 

@@ -4,7 +4,8 @@ Each command verb yields a command hint whose alternatives are the actions it na
 filled from the entities after it: each parameter takes the first unused entity of its category,
 else a hole; a speech parameter takes the verb's speech and an action needing speech without any is
 dropped (speech is never invented). Among the alternatives, those that use the most of what was
-said (entities and speech) are kept, in domain order. Entities no command or trigger takes are
+said (entities and speech) are kept, in domain order; after a say-verb ("say", "shout"...) only
+actions taking speech are candidates when the domain has any. Entities no command or trigger takes are
 detached; entities in speech or in an event's subject are not entities of the clause.
 """
 
@@ -20,7 +21,7 @@ from tabula.language.clauses import Part, SentenceReader, SpeechSpan, Verb
 from tabula.language.entities import EntityIndex, EntityMatch
 from tabula.language.lexicon import Lexicon
 from tabula.language.tokens import sentences, tokenize
-from tabula.language.words import HEAR_VERBS
+from tabula.language.words import HEAR_VERBS, SAY_VERBS
 
 __all__ = ["Parser", "parse_utterance"]
 
@@ -62,29 +63,41 @@ class Parser:
     # ------------------------------------------------------------ clauses
 
     def _clause(self, reader: SentenceReader, part: Part) -> Clause:
+        """The clause model of one part of a sentence."""
         text = part.text(reader.text, reader.tokens)
         if part.kind == "event":
             return self._event(reader, part, text)
         return self._command_clause(reader, part, text)
 
     def _command_clause(self, reader: SentenceReader, part: Part, text: str) -> Clause:
+        """A command clause: one hint per verb that names an action, the rest detached."""
         entities = _entities_in(reader.entities, part.start, part.end, part.verbs)
         commands: list[CommandHint] = []
         used: set[EntityMatch] = set()
         for verb in part.verbs:
             args = [e for e in entities if verb.index < e.start < verb.end]
-            alternatives = self._alternatives(self._lexicon.actions(verb.base, verb.particle, "command"), args, verb.speech)
+            alternatives = self._alternatives(self._command_actions(verb), args, verb.speech)
             if alternatives:
                 commands.append(CommandHint(alternatives=tuple(a.call for a in alternatives)))
                 used.update(e for a in alternatives for e in a.used)
         return Clause(text=text, kind="command", commands=tuple(commands), detached=_detached(entities, used))
 
+    def _command_actions(self, verb: Verb) -> tuple[str, ...]:
+        """The actions a command verb names; a say-verb keeps only those that take speech, if any do."""
+        actions = self._lexicon.actions(verb.base, verb.particle, "command")
+        if verb.base in SAY_VERBS:
+            speaking = tuple(a for a in actions if any(p.is_speech for p in self.domain.action(a).params))
+            return speaking or actions
+        return actions
+
     def _event(self, reader: SentenceReader, part: Part, text: str) -> Clause:
+        """An event clause: its trigger (if its verb names one) and detached entities."""
         entities = _entities_in(reader.entities, part.subject_end, part.end, part.verbs)
         trigger, used = self._trigger(part.verbs[0] if part.verbs else None, entities)
         return Clause(text=text, kind="event", detached=_detached(entities, used), trigger=trigger)
 
     def _trigger(self, verb: Verb | None, entities: list[EntityMatch]) -> tuple[ActionCall | None, set[EntityMatch]]:
+        """The trigger an event verb names (hearing is someone saying) and the entities it uses."""
         if verb is None or verb.base is None:
             return None, set()
         base = "say" if verb.base in HEAR_VERBS else verb.base
@@ -133,6 +146,7 @@ def _entities_in(entities: Sequence[EntityMatch], start: int, end: int, verbs: S
 
 
 def _detached(entities: list[EntityMatch], used: set[EntityMatch]) -> tuple[str, ...]:
+    """Names of the entities nothing used, first occurrence first."""
     return tuple(dict.fromkeys(e.name for e in entities if e not in used))
 
 

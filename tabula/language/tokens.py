@@ -46,6 +46,7 @@ class Token:
 
     @property
     def is_word(self) -> bool:
+        """True for a word token (not a quote or a mark)."""
         return self.kind == "word"
 
     @property

@@ -95,6 +95,7 @@ def nltk_wordnet_root() -> Any | None:
 
 
 def _corpus_dir(base: Path) -> Path:
+    """Where a provisioned copy lives under Tabula's data folder."""
     return base / "nltk_data" / "corpora" / "wordnet"
 
 
@@ -117,6 +118,7 @@ def _signature(source: Path) -> str:
 
 
 def _missing(source: Path) -> list[str]:
+    """The required database files ``source`` lacks."""
     return [name for name in REQUIRED_FILES if not (source / name).is_file()]
 
 
@@ -147,24 +149,43 @@ def provision(source: Path, base: Path) -> Path:
             return target
         raise LanguageError(f"{INSTALL_HINT} ({source} lacks {', '.join(missing)})")
     signature = _signature(source)
-    stamp = target / STAMP
-    if not (stamp.is_file() and stamp.read_text(encoding="utf-8") == signature):
+    if not _is_current(target, signature):
         _replace_copy(source, target, signature)
     _register(base)
     return target
 
 
 def _replace_copy(source: Path, target: Path, signature: str) -> None:
+    """Build a fresh copy beside ``target`` and rename it into place."""
     building = target.with_name(f"{target.name}.building-{os.getpid()}")
     try:
         shutil.rmtree(building, ignore_errors=True)
         _copy_database(source, building)
         (building / STAMP).write_text(signature, encoding="utf-8")
-        shutil.rmtree(target, ignore_errors=True)
-        os.replace(building, target)
+        _install(building, target, signature)
     except OSError as exc:
-        shutil.rmtree(building, ignore_errors=True)
         raise LanguageError(f"cannot provision WordNet into {target}: {exc}") from None
+    finally:
+        shutil.rmtree(building, ignore_errors=True)
+
+
+def _install(building: Path, target: Path, signature: str) -> None:
+    """Rename ``building`` to ``target``; a current copy another process installed meanwhile is kept."""
+    for _ in range(2):
+        try:
+            os.replace(building, target)
+            return
+        except OSError:
+            if _is_current(target, signature):
+                return
+            shutil.rmtree(target, ignore_errors=True)  # a stale or partial copy
+    os.replace(building, target)
+
+
+def _is_current(target: Path, signature: str) -> bool:
+    """True when ``target`` is a complete copy of the source with ``signature``."""
+    stamp = target / STAMP
+    return stamp.is_file() and stamp.read_text(encoding="utf-8") == signature
 
 
 def locate_wordnet(source: Path | None = None, base: Path | None = None) -> Any:
@@ -183,22 +204,21 @@ def locate_wordnet(source: Path | None = None, base: Path | None = None) -> Any:
 
 
 def _verb_reader_class() -> type:
-    """A WordNetCorpusReader that loads only the verb index and exceptions (the parser reads no other part)."""
-    from nltk.corpus.reader.wordnet import ADJ, ADJ_SAT, ADV, NOUN, VERB, WordNetCorpusReader
+    """A WordNetCorpusReader that indexes only verbs (the parser looks up no other part of speech)."""
+    from nltk.corpus.reader.wordnet import VERB, WordNetCorpusReader
 
     class VerbWordNet(WordNetCorpusReader):
-        """WordNet 3.0, verbs only: a fraction of the full reader's start-up time."""
+        """WordNet 3.0 with only the verb index loaded: a fraction of the full reader's start-up time."""
 
-        _FILEMAP = {VERB: "verb"}
+        def _load_lemma_pos_offset_map(self) -> None:
+            self._FILEMAP = {VERB: "verb"}  # shadows the class table while the indices load
+            try:
+                super()._load_lemma_pos_offset_map()
+            finally:
+                del self._FILEMAP
 
         def _scan_satellites(self) -> None:
-            self.satellite_offsets = set()
-
-        def _load_exception_map(self) -> None:
-            with self.open("verb.exc") as fp:
-                self._exception_map[VERB] = {t[0]: t[1:] for t in (line.split() for line in fp) if t}
-            for pos in (NOUN, ADJ, ADV, ADJ_SAT):
-                self._exception_map[pos] = {}
+            self.satellite_offsets = set()  # adjective satellites: no adjective index is loaded
 
         def map_wn(self, version: str = "wordnet") -> None:
             return None  # the data is WordNet 3.0 itself: nothing to map

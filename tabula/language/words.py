@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from types import MappingProxyType
+
 __all__ = [
     "SUBORDINATORS",
     "MULTIWORD_SUBORDINATORS",
@@ -106,10 +108,10 @@ SPEECH_OPENERS = frozenset({"that", ":"})
 JOINERS = frozenset({"and", "then", ","})
 """Words that may end unquoted speech when a command verb follows: "say hello and go to the kitchen"."""
 
-NUMBERS = {
+NUMBERS = MappingProxyType({
     "one": "1", "two": "2", "three": "3", "four": "4", "five": "5",
     "six": "6", "seven": "7", "eight": "8", "nine": "9", "ten": "10",
-}
+})
 """Number words read as digits when matching entity names ("aisle one" -> aisle_1)."""
 
 AUXILIARIES = frozenset(

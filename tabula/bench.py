@@ -1,0 +1,126 @@
+"""Benchmarks: the same trace problems solved by several backends, side by side.
+
+:func:`case_problems` turns case files into their recordings' problems (built as a session
+builds them); :func:`ladder` generates scaling problems (more regions, more core commands, with
+and without a loop); :func:`run` times every backend on every problem and says whether they
+agree on status and cost. Times are medians over ``repeat`` runs in this one process.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterable
+
+from tabula.model import ActionCall, Clause, CommandHint, Hints, Hole, Region, Speech, World, WorldObject
+from tabula.model.load import load_case, load_domain
+from tabula.sketch import waypoints_from_regions
+from tabula.synthesis import Status, TraceProblem, build_problem, get_backend
+
+__all__ = ["Job", "Row", "case_problems", "ladder", "ladder_problem", "run"]
+
+
+@dataclass(frozen=True)
+class Job:
+    """One problem to time: a name and the problem."""
+
+    name: str
+    problem: TraceProblem
+
+
+@dataclass(frozen=True)
+class Row:
+    """One problem on one backend: status, cost and the median time over the repeats."""
+
+    job: str
+    backend: str
+    status: str
+    cost: int | None
+    median_ms: float
+    agree: bool = True
+
+
+def case_problems(paths: Iterable[str | Path]) -> list[Job]:
+    """Every recording's problem of every case (later recordings in the world the earlier ones left)."""
+    from tabula.session import Session
+
+    jobs = []
+    for path in paths:
+        case = load_case(path)
+        session = Session.from_case(case)
+        for o in session.outcomes:
+            suffix = f"#{o.index}" if len(case.recordings) > 1 else ""
+            jobs.append(Job(f"{case.name}{suffix}", o.problem))
+    return jobs
+
+
+ITEMS = ("groceries", "toy", "groceries_cold")
+CONTAINERS = ("cabinets", "chest", "countertop")
+
+
+def ladder_problem(regions: int, commands: int, loop: bool) -> TraceProblem:
+    """A home-domain problem sketching ``regions`` rooms in a row (and back to the first if ``loop``)
+    with ``commands`` core commands: put groceries away (a hole, a grab to insert), say hello, tell a story."""
+    domain = load_domain("home")
+    names = [f"room {i + 1}" for i in range(regions)]
+    contents: dict[str, list[WorldObject]] = {n: [] for n in names}
+    contents[names[0]].append(WorldObject(name="car", objects=(WorldObject(name="groceries"),)))
+    contents[names[-1]].append(WorldObject(name="cabinets"))
+    contents[names[len(names) // 2]].append(WorldObject(name="person"))
+    world = World(regions=(Region(name="home base"),) + tuple(Region(name=n, objects=tuple(contents[n])) for n in names))
+    menu = [
+        CommandHint(alternatives=(ActionCall(action="put", args=("groceries", Hole(category="container"))),)),
+        CommandHint(alternatives=(ActionCall(action="say", args=(Speech(text="hello"),)),)),
+        CommandHint(alternatives=(ActionCall(action="tell", args=("Cinderella",)),)),
+    ]
+    hints = Hints(clauses=(Clause(text="ladder", kind="command", commands=tuple(menu[:commands])),))
+    sketch = ["home base", *names, *([names[0]] if loop else [])]
+    return build_problem(domain, world, waypoints_from_regions(sketch), hints)
+
+
+def ladder(region_counts: Iterable[int] = (2, 4, 6, 8, 10, 12), command_counts: Iterable[int] = (1, 2, 3)) -> list[Job]:
+    """The scaling ladder: every size, with and without a loop."""
+    return [
+        Job(f"ladder r{r} c{c}{' loop' if loop else ''}", ladder_problem(r, c, loop))
+        for r in region_counts
+        for c in command_counts
+        for loop in (False, True)
+    ]
+
+
+def _time(backend, problem: TraceProblem, repeat: int, time_limit: float | None):
+    times, result = [], None
+    for _ in range(repeat):
+        started = time.perf_counter()
+        result = backend.solve(problem, time_limit=time_limit)
+        times.append((time.perf_counter() - started) * 1000)
+    return result, statistics.median(times)
+
+
+def run(
+    jobs: list[Job],
+    backends: Iterable[str],
+    repeat: int = 3,
+    time_limit: float | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+) -> list[Row]:
+    """Solve every job with every backend; rows in job order, backends in the given order."""
+    solvers = [(name, get_backend(name)) for name in backends]
+    rows: list[Row] = []
+    total = len(jobs) * len(solvers)
+    for i, job in enumerate(jobs):
+        group = []
+        for j, (name, solver) in enumerate(solvers):
+            if progress:
+                progress(i * len(solvers) + j, total, f"{job.name} / {name}")
+            result, median = _time(solver, job.problem, repeat, time_limit)
+            cost = result.cost.total if result.cost else None
+            group.append(Row(job.name, name, result.status.value, cost, median))
+        proven = [(r.status, r.cost) for r in group if r.status in (Status.optimal.value, Status.infeasible.value)]
+        agree = len(set(proven)) <= 1
+        rows.extend(Row(**{**r.__dict__, "agree": agree}) for r in group)
+    if progress:
+        progress(total, total, "done")
+    return rows

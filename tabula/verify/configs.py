@@ -1,0 +1,118 @@
+"""The finite configuration graph of a program: positions paired with robot states.
+
+A configuration is (position, robot state after that position's step). Robot-state values come from
+the domain's initial state and from postconditions bound to the program's own arguments, so there are
+finitely many; breadth-first exploration from the start configuration reaches every configuration of
+every run, loops included (an exact least fixpoint, not a bounded unrolling). Parent pointers give a
+shortest path to each configuration.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+from tabula.program.simulate import Position, RobotState, StepGraph, event_token, script_token, show_value
+
+__all__ = ["Config", "ConfigGraph", "PathStep", "explore"]
+
+
+@dataclass(frozen=True)
+class Config:
+    position: int
+    robot: RobotState
+
+
+@dataclass(frozen=True)
+class PathStep:
+    """One step of a path reported to a user: the position, the event taken into it, the robot state after it."""
+
+    index: int
+    position: Position
+    robot: RobotState
+    failed: tuple[str, ...] = ()
+
+    def as_json(self, graph: StepGraph) -> dict:
+        p = self.position
+        return {
+            "step": self.index, "kind": p.kind, "state": p.state, "location": p.location, "action": p.describe(),
+            "event": event_token(p.event) if p.event is not None else None,
+            "robot": {v.name: value for v, value in zip(graph.domain.state, self.robot)},
+            **({"failed_preconditions": list(self.failed)} if self.failed else {}),
+        }
+
+
+class ConfigGraph:
+    """Every reachable configuration, its successors, and the preconditions each step breaks."""
+
+    def __init__(self, steps: StepGraph) -> None:
+        self.steps = steps
+        self.configs: list[Config] = []
+        self.index: dict[Config, int] = {}
+        self.successors: list[list[int]] = []
+        self.parent: list[int | None] = []
+        self.failures: dict[tuple[int, int], tuple[str, ...]] = {}  # (from, to) -> broken preconditions
+        start = Config(steps.start, steps.initial_robot_state())
+        self._add(start, None)
+        queue = deque([0])
+        while queue:
+            c = queue.popleft()
+            config = self.configs[c]
+            for q in steps.successors[config.position]:
+                robot, failed = steps.step(q, config.robot)
+                nxt = Config(q, robot)
+                n = self.index.get(nxt)
+                if n is None:
+                    n = self._add(nxt, c)
+                    queue.append(n)
+                self.successors[c].append(n)
+                if failed:
+                    self.failures[(c, n)] = failed
+
+    def _add(self, config: Config, parent: int | None) -> int:
+        n = len(self.configs)
+        self.configs.append(config)
+        self.index[config] = n
+        self.successors.append([])
+        self.parent.append(parent)
+        return n
+
+    def __len__(self) -> int:
+        return len(self.configs)
+
+    def position(self, c: int) -> Position:
+        return self.steps.positions[self.configs[c].position]
+
+    def path_to(self, c: int) -> list[int]:
+        """A shortest configuration path from the start to ``c``."""
+        path = []
+        node: int | None = c
+        while node is not None:
+            path.append(node)
+            node = self.parent[node]
+        return path[::-1]
+
+    def describe_path(self, configs: list[int]) -> list[PathStep]:
+        out = []
+        for i, c in enumerate(configs):
+            failed = self.failures.get((configs[i - 1], c), ()) if i else ()
+            out.append(PathStep(i, self.position(c), self.configs[c].robot, failed))
+        return out
+
+    def events_of(self, configs: list[int]) -> list[str]:
+        """The event script :func:`tabula.program.simulate.simulate` needs to follow this configuration path."""
+        script = []
+        for a, b in zip(configs, configs[1:]):
+            pa = self.position(a)
+            if self.steps.is_last(pa.id):
+                token = script_token(self.steps, pa.state, self.position(b).id)
+                if token is not None:
+                    script.append(token)
+        return script
+
+    def robot_text(self, robot: RobotState) -> str:
+        return ", ".join(f"{v.name}={show_value(value)}" for v, value in zip(self.steps.domain.state, robot))
+
+
+def explore(steps: StepGraph) -> ConfigGraph:
+    return ConfigGraph(steps)
