@@ -204,22 +204,6 @@ def _duplicate_legacy_world_key(data: dict) -> str:
     return json.dumps(data, indent=2).replace('"DUPLICATE-KEY"', '"regions"')
 
 
-_KNOWN_BUG_POLYLINE_FIELD = pytest.mark.xfail(
-    strict=True,
-    reason="BUG tabula/model/load.py _native_recording: a bad polyline point is reported under the model's field "
-    "name 'points' (recordings[0].sketch.points[1][1]), not the file's key 'polyline'",
-)
-_KNOWN_BUG_POLYLINE_EXTRA = pytest.mark.xfail(
-    strict=True,
-    reason="BUG tabula/model/load.py _native_recording: unknown keys next to 'polyline' in a sketch object are "
-    "silently ignored",
-)
-_KNOWN_BUG_LEGACY_WORLD_KEYS = pytest.mark.xfail(
-    strict=True,
-    reason="BUG tabula/model/load.py _legacy_case: a key given twice in the original suite's 'world' object is not "
-    "rejected (the 'world' object itself is never checked for duplicate keys; the last 'regions' wins)",
-)
-
 BAD_INPUTS: list = [
     # -- not JSON
     BadInput("not-json", "T1_groceries", lambda d: '{\n  "nl": ["hi"],\n  "trajectories": ]\n}',
@@ -312,10 +296,8 @@ BAD_INPUTS: list = [
     BadInput("native-nested-duplicate-object", "example:groceries",
              lambda d: d["world"]["regions"][2]["objects"].append({"name": "box", "objects": ["box"]}),
              WorldError, "world.regions", "box", "duplicate name in the world"),
-    pytest.param(
-        BadInput("legacy-duplicate-world-key", "T1_groceries", _duplicate_legacy_world_key,
+    BadInput("legacy-duplicate-world-key", "T1_groceries", _duplicate_legacy_world_key,
                  CaseFormatError, "world", "regions", "key given more than once"),
-        marks=_KNOWN_BUG_LEGACY_WORLD_KEYS, id="legacy-duplicate-world-key"),
     # -- inconsistent domain files (a native case names a domain file written next to it)
     BadInput("domain-undefined-state-variable", "example:groceries", _native_with_domain,
              DomainError, "domain.actions[grab].preconditions", "holding", "undefined state variable",
@@ -358,25 +340,19 @@ BAD_INPUTS: list = [
              CaseFormatError, "recordings[0].speaker", "me", "unknown field; known: sketch, utterance"),
     BadInput("native-unknown-world-field", "example:groceries", _set("world.doors", []),
              CaseFormatError, "world.doors", [], "unknown field; known: regions"),
-    pytest.param(
-        BadInput("native-unknown-polyline-field", "example:groceries",
+    BadInput("native-unknown-polyline-field", "example:groceries",
                  _set("recordings.0.sketch", {"polyline": [[0, 0]], "kind": "regions"}),
                  CaseFormatError, "recordings[0].sketch.kind", "regions", "unknown field"),
-        marks=_KNOWN_BUG_POLYLINE_EXTRA, id="native-unknown-polyline-field"),
     BadInput("unknown-format", "example:groceries", _set("format", "tabula-case/9"),
              CaseFormatError, "format", "tabula-case/9", "unknown case format"),
     BadInput("neither-format", "example:groceries", lambda d: {"regions": [], "utterances": []},
              CaseFormatError, "case", ["regions", "utterances"], "neither"),
-    pytest.param(
-        BadInput("native-bad-polyline-point", "example:groceries",
+    BadInput("native-bad-polyline-point", "example:groceries",
                  _set("recordings.0.sketch", {"polyline": [[0, 0], [1]]}),
-                 SketchError, "recordings[0].sketch.polyline[1][1]", None, "missing field"),
-        marks=_KNOWN_BUG_POLYLINE_FIELD, id="native-bad-polyline-point"),
-    pytest.param(
-        BadInput("native-polyline-point-not-a-number", "example:groceries",
+                 SketchError, "recordings[0].sketch.polyline[1]", [1], "a point is [x, y] in metres"),
+    BadInput("native-polyline-point-not-a-number", "example:groceries",
                  _set("recordings.0.sketch", {"polyline": [[0, 0], ["a", 1]]}),
-                 SketchError, "recordings[0].sketch.polyline[1][0]", "a", "valid number"),
-        marks=_KNOWN_BUG_POLYLINE_FIELD, id="native-polyline-point-not-a-number"),
+                 SketchError, "recordings[0].sketch.polyline[1]", ["a", 1], "a point is [x, y] in metres"),
 ]
 
 

@@ -271,12 +271,11 @@ def test_legacy_missing_domain_file_names_the_resolved_path(mutated_case, tmp_pa
 
 
 def test_bad_polyline_point_is_a_sketch_error_naming_the_point():
-    """The parts of the report that are right today (the key the field names is a known bug, see conftest)."""
+    """The field names the file's key and the point's position; the value is the point as written."""
     with pytest.raises(SketchError) as info:
         parse_case(native(recordings=[{"sketch": {"polyline": [[0, 0], [1]]}}]))
     error = info.value
-    assert (error.value, error.message) == (None, "missing field")
-    assert error.field.startswith("recordings[0].sketch.") and error.field.endswith("[1][1]")
+    assert (error.field, error.value, error.message) == ("recordings[0].sketch.polyline[1]", [1], "a point is [x, y] in metres")
 
 
 def test_native_duplicate_key_rejected(write_case):

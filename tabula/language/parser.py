@@ -43,6 +43,9 @@ class Parser:
     """
 
     def __init__(self, domain: Domain, world: World | None = None, *, use_wordnet: bool = True) -> None:
+        from tabula.language.wordnet import import_nltk
+
+        import_nltk()
         from nltk.stem.porter import PorterStemmer
 
         self.domain = domain

@@ -243,11 +243,32 @@ def open_wordnet(root: Any) -> Any:
             raise LanguageError(f"cannot read WordNet at {root}: {exc}") from None
 
 
+def import_nltk() -> Any:
+    """Import nltk without the scipy it pulls in for collocation statistics Tabula never uses.
+
+    ``import nltk`` imports ``scipy.stats`` when scipy is installed, which takes about 0.6 s;
+    hiding scipy during that one import (when nothing has imported it yet) keeps a cold
+    ``tabula synthesize`` under a second. scipy stays importable afterwards.
+    """
+    import sys
+
+    if "nltk" in sys.modules:
+        return sys.modules["nltk"]
+    hide = "scipy" not in sys.modules
+    if hide:
+        sys.modules["scipy"] = None  # type: ignore[assignment]  # makes "import scipy" raise ImportError
+    try:
+        import nltk
+    except ImportError:
+        raise LanguageError("nltk is not installed: pip install nltk") from None
+    finally:
+        if hide:
+            del sys.modules["scipy"]
+    return nltk
+
+
 @functools.cache
 def load_wordnet() -> Any:
     """The process-wide WordNet reader, found or provisioned on first use (LanguageError if none)."""
-    try:
-        import nltk  # noqa: F401
-    except ImportError:
-        raise LanguageError("nltk is not installed: pip install nltk") from None
+    import_nltk()
     return open_wordnet(locate_wordnet())

@@ -202,6 +202,8 @@ def _json_kind(python: str) -> str:
 def _legacy_case(data: dict, name: str, base_dir: Path | None = None) -> Case:
     _check_duplicates({k: v for k, v in data.items() if k != "world"}, "")
     world_data = _require(data, "world", dict)
+    if isinstance(world_data, _Object) and world_data.duplicates:
+        raise CaseFormatError("world", world_data.duplicates[0], "key given more than once")
     regions_data = _require(world_data, "regions", dict, "world")
     if isinstance(regions_data, _Object) and regions_data.duplicates:
         raise WorldError("world.regions", regions_data.duplicates[0], "duplicate region name")
@@ -359,10 +361,18 @@ def _native_recording(rec: Any, where: str) -> Recording:
         ids: dict[str, int] = {}
         points = tuple(SketchPoint(region=r, waypoint_id=ids.setdefault(r, len(ids))) for r in sketch)
         return Recording(utterance=utterance, sketch=RegionSketch(points=points))
+    _no_unknown_fields(sketch, {"polyline"}, f"{where}.sketch")
     polyline = _require(sketch, "polyline", list, f"{where}.sketch")
     if not polyline:
         raise SketchError(f"{where}.sketch.polyline", [], "empty sketch: a polyline needs at least one point")
-    return Recording(
-        utterance=utterance,
-        sketch=_build(PolylineSketch, f"{where}.sketch", SketchError, points=tuple(tuple(p) if isinstance(p, list) else p for p in polyline)),
-    )
+    points = tuple(_point(p, f"{where}.sketch.polyline[{i}]") for i, p in enumerate(polyline))
+    return Recording(utterance=utterance, sketch=PolylineSketch(points=points))
+
+
+def _point(value: Any, where: str) -> tuple[float, float]:
+    """A map point ``[x, y]`` in metres."""
+    ok = isinstance(value, list) and len(value) == 2
+    ok = ok and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in value)
+    if not ok:
+        raise SketchError(where, value, "a point is [x, y] in metres")
+    return (float(value[0]), float(value[1]))

@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import json
 
-import networkx as nx
-
 from tabula.model import ActionCall, GroundAction, Speech
 from tabula.model.program import START, Program
 
@@ -37,8 +35,10 @@ def describe_event(event: ActionCall | None) -> str:
     return name if not event.args else describe_action(event)
 
 
-def to_networkx(program: Program) -> nx.MultiDiGraph:
+def to_networkx(program: Program):
     """The automaton as a networkx MultiDiGraph: nodes carry location/actions, edges their event."""
+    import networkx as nx
+
     graph = nx.MultiDiGraph(domain=program.domain, initial=program.initial)
     for s in program.states:
         graph.add_node(s.id, location=s.location, actions=s.actions, recording=s.recording)

@@ -288,12 +288,13 @@ class StepGraph:
     def initial_robot_state(self) -> RobotState:
         return initial_state(self.domain, self.states[self.program.initial].location)
 
-    def step(self, target: int, state: RobotState) -> tuple[RobotState, tuple[str, ...]]:
-        """The robot state after stepping into position ``target`` from ``state``, and the preconditions
-        the step breaks."""
-        q = self.positions[target]
-        if q.kind == "wait":
-            return state, ()
+    def effect(self, pid: int, before: RobotState) -> tuple[RobotState, tuple[str, ...]]:
+        """The robot state after the step of position ``pid`` starting in ``before``, and the preconditions
+        the step breaks (an event on the move's transition applies first)."""
+        q = self.positions[pid]
+        if q.kind in ("wait", "start"):
+            return before, ()
+        state = before
         if q.event is not None:
             state = apply_event(self.domain, q.event, state)
         assert q.action is not None
@@ -410,8 +411,8 @@ def simulate(program: Program, domain: Domain, events: Iterable[str] = (), steps
         raise InputError("steps", steps, "the step limit must not be negative")
     graph = StepGraph(program, domain)
     script = list(events)
-    robot = graph.initial_robot_state()
     pid = graph.start
+    robot, _ = graph.effect(pid, graph.initial_robot_state())
     out = [_sim_step(graph, 0, pid, robot)]
     while True:
         p = graph.positions[pid]
@@ -430,6 +431,6 @@ def simulate(program: Program, domain: Domain, events: Iterable[str] = (), steps
             return Simulation(tuple(out), "done", f"done at {p.location}: the program has no step left", tuple(script))
         if len(out) > steps:
             return Simulation(tuple(out), "limit", f"stopped after {steps} steps (the step limit)", tuple(script))
-        robot, failed = graph.step(nxt, robot)
+        robot, failed = graph.effect(nxt, robot)
         out.append(_sim_step(graph, len(out), nxt, robot, failed, notes))
         pid = nxt

@@ -1,6 +1,6 @@
 """The finite configuration graph of a program: positions paired with robot states.
 
-A configuration is (position, robot state after that position's step). Robot-state values come from
+A configuration is (position, robot state the position's step starts in). Robot-state values come from
 the domain's initial state and from postconditions bound to the program's own arguments, so there are
 finitely many; breadth-first exploration from the start configuration reaches every configuration of
 every run, loops included (an exact least fixpoint, not a bounded unrolling). Parent pointers give a
@@ -19,13 +19,16 @@ __all__ = ["Config", "ConfigGraph", "PathStep", "explore"]
 
 @dataclass(frozen=True)
 class Config:
+    """A position and the robot state its step starts in."""
+
     position: int
     robot: RobotState
 
 
 @dataclass(frozen=True)
 class PathStep:
-    """One step of a path reported to a user: the position, the event taken into it, the robot state after it."""
+    """One step of a path reported to a user: the position (with the event taken into it), the robot state
+    after its step, and the preconditions the step breaks."""
 
     index: int
     position: Position
@@ -43,7 +46,7 @@ class PathStep:
 
 
 class ConfigGraph:
-    """Every reachable configuration, its successors, and the preconditions each step breaks."""
+    """Every reachable configuration, its successors, the state after each step and the preconditions it breaks."""
 
     def __init__(self, steps: StepGraph) -> None:
         self.steps = steps
@@ -51,23 +54,24 @@ class ConfigGraph:
         self.index: dict[Config, int] = {}
         self.successors: list[list[int]] = []
         self.parent: list[int | None] = []
-        self.failures: dict[tuple[int, int], tuple[str, ...]] = {}  # (from, to) -> broken preconditions
-        start = Config(steps.start, steps.initial_robot_state())
-        self._add(start, None)
+        self.after: list[RobotState] = []
+        self.failures: dict[int, tuple[str, ...]] = {}  # config -> preconditions its step breaks
+        self._add(Config(steps.start, steps.initial_robot_state()), None)
         queue = deque([0])
         while queue:
             c = queue.popleft()
             config = self.configs[c]
+            after, failed = steps.effect(config.position, config.robot)
+            self.after[c] = after
+            if failed:
+                self.failures[c] = failed
             for q in steps.successors[config.position]:
-                robot, failed = steps.step(q, config.robot)
-                nxt = Config(q, robot)
+                nxt = Config(q, after)
                 n = self.index.get(nxt)
                 if n is None:
                     n = self._add(nxt, c)
                     queue.append(n)
                 self.successors[c].append(n)
-                if failed:
-                    self.failures[(c, n)] = failed
 
     def _add(self, config: Config, parent: int | None) -> int:
         n = len(self.configs)
@@ -75,6 +79,7 @@ class ConfigGraph:
         self.index[config] = n
         self.successors.append([])
         self.parent.append(parent)
+        self.after.append(config.robot)
         return n
 
     def __len__(self) -> int:
@@ -93,11 +98,7 @@ class ConfigGraph:
         return path[::-1]
 
     def describe_path(self, configs: list[int]) -> list[PathStep]:
-        out = []
-        for i, c in enumerate(configs):
-            failed = self.failures.get((configs[i - 1], c), ()) if i else ()
-            out.append(PathStep(i, self.position(c), self.configs[c].robot, failed))
-        return out
+        return [PathStep(i, self.position(c), self.after[c], self.failures.get(c, ())) for i, c in enumerate(configs)]
 
     def events_of(self, configs: list[int]) -> list[str]:
         """The event script :func:`tabula.program.simulate.simulate` needs to follow this configuration path."""

@@ -304,10 +304,12 @@ class _Search:
 
     def length_bound(self, node: Node) -> int:
         """Admissible lower bound on actions still to come: each remaining waypoint needs its own move,
-        each remaining hint its own action."""
+        each remaining hint no move can match its own non-move action, and a needed support action
+        (see :meth:`support_lower_bound`) one more."""
         if node.goal:
             return 0
-        return max(self.m - node.wi, self.k - node.hk)
+        actions = sum(1 for j in range(node.hk, self.k) if not self.free_hint[j])
+        return (self.m - node.wi) + actions + self.support_lower_bound(node)
 
     def unmatched_hint_lower_bound(self, node: Node) -> int:
         """Size of a set of remaining hints that no trace action matches and that share no candidate."""

@@ -1,0 +1,133 @@
+"""CP-SAT backend: the bounded encoding of :mod:`.bounded` solved by OR-Tools CP-SAT.
+
+The pseudo-Boolean model maps onto CP-SAT's own constraints: one-hot rows and the distinct
+first visits are ``AddExactlyOne`` / ``AddAtMostOne``; definitions ``z <-> AND/OR`` and the
+ladder counters are ``AddBoolOr`` clauses; sums that tie literals together (``move(i)`` as the sum
+of the move literals, one closure position per lasso, the fixed cost and length of the
+tie-breaking phase) are linear constraints; the shape of a trace (a move first, then moves and
+actions, then END forever) is an ``AddAutomaton`` over each position's kind. The objective
+``cost * M + length`` is minimised exactly; the tie-breaking phase re-solves the same model
+with a "lexicographically smaller than the incumbent" constraint until it is infeasible.
+
+Deterministic: one worker, ``random_seed = 0``, and the answer is the unique lexicographically
+smallest optimal trace anyway.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from ortools.sat.python import cp_model  # at module top: a missing package fails the import (registry)
+
+from tabula.synthesis.backends.bounded import (
+    Analysis, BaseSink, BoundedBackend, Encoding, Formula, Solution, decode, normalize,
+)
+from tabula.synthesis.problem import TraceProblem
+
+__all__ = ["CpSatBackend", "CpSatSink", "CpSatSession"]
+
+_INF = cp_model.INT_MAX
+
+
+class CpSatSink(BaseSink):
+    """Writes the pseudo-Boolean model into a ``CpModel``."""
+
+    def __init__(self) -> None:
+        self.model = cp_model.CpModel()
+        self.vars: list = [None]
+
+    def new_var(self, var: int, name: str) -> None:
+        assert var == len(self.vars)
+        self.vars.append(self.model.new_bool_var(name))
+
+    def lit(self, lit: int):
+        v = self.vars[abs(lit)]
+        return v if lit > 0 else ~v
+
+    def clause(self, lits: Sequence[int]) -> None:
+        self.model.add_bool_or([self.lit(x) for x in lits])
+
+    def exactly_one(self, lits: Sequence[int]) -> None:
+        self.model.add_exactly_one([self.lit(x) for x in lits])
+
+    def at_most_one(self, lits: Sequence[int]) -> None:
+        self.model.add_at_most_one([self.lit(x) for x in lits])
+
+    def linear(self, terms, lo, hi) -> None:
+        expr = cp_model.LinearExpr.weighted_sum([self.vars[x] for _, x in terms], [c for c, _ in terms])
+        self.model.add_linear_constraint(expr, -_INF if lo is None else lo, _INF if hi is None else hi)
+
+    def shape(self, rows) -> None:
+        """A move first, then moves and actions, then END to the last position: an automaton."""
+        kinds = []
+        for i, (_, action, end) in enumerate(rows):
+            kind = self.model.new_int_var(0, 2, f"kind[{i}]")  # 0 move, 1 action, 2 END
+            self.model.add(kind == self.vars[action] + 2 * self.vars[end])
+            kinds.append(kind)
+        self.model.add_automaton(kinds, 0, [1, 2], [(0, 0, 1), (1, 0, 1), (1, 1, 1), (1, 2, 2), (2, 2, 2)])
+
+
+class CpSatSession:
+    """One CP-SAT model of one problem at one bound."""
+
+    def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
+                 workers: int, seed: int) -> None:
+        self.sink = CpSatSink()
+        self.formula = Formula(self.sink, problem)
+        self.encoding = Encoding(problem, analysis, N, self.formula, relaxed=relaxed)
+        self.workers = workers
+        self.seed = seed
+        self.value = None
+
+    def _solve(self, seconds: float) -> int:
+        solver = cp_model.CpSolver()
+        solver.parameters.num_workers = self.workers
+        solver.parameters.random_seed = self.seed
+        solver.parameters.max_time_in_seconds = seconds
+        status = solver.solve(self.sink.model)
+        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            solution = list(solver.response_proto.solution)
+            index = [None] + [v.index for v in self.sink.vars[1:]]
+            self.value = lambda var: bool(solution[index[var]])
+        else:
+            self.value = None
+        return status
+
+    def optimize(self, seconds: float) -> tuple[str, Solution | None]:
+        offset, terms = normalize(self.encoding.objective())
+        model = self.sink.model
+        model.minimize(cp_model.LinearExpr.weighted_sum([self.sink.vars[x] for _, x in terms], [c for c, _ in terms])
+                       + offset)
+        status = self._solve(seconds)
+        name = {cp_model.OPTIMAL: "optimal", cp_model.FEASIBLE: "feasible", cp_model.INFEASIBLE: "infeasible"}
+        found = name.get(status, "unknown")
+        return found, decode(self.encoding, self.value) if self.value else None
+
+    def satisfy(self, seconds: float) -> tuple[str, Solution | None]:
+        self.sink.model.clear_objective()
+        status = self._solve(seconds)
+        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            return "sat", decode(self.encoding, self.value)
+        return ("infeasible" if status == cp_model.INFEASIBLE else "unknown"), None
+
+    def model_text(self) -> str:
+        """The CP-SAT model in protobuf text format (the objective included)."""
+        offset, terms = normalize(self.encoding.objective())
+        model = self.sink.model
+        model.minimize(cp_model.LinearExpr.weighted_sum([self.sink.vars[x] for _, x in terms], [c for c, _ in terms])
+                       + offset)
+        return str(model.proto)
+
+
+class CpSatBackend(BoundedBackend):
+    """Bounded-length CP-SAT backend (see :mod:`tabula.synthesis.backends.bounded` for the bound)."""
+
+    name = "cpsat"
+
+    def __init__(self, *, time_limit: float = 60.0, workers: int = 1, seed: int = 0) -> None:
+        super().__init__(time_limit=time_limit)
+        self.workers = workers
+        self.seed = seed
+
+    def session(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool) -> CpSatSession:
+        return CpSatSession(problem, analysis, N, relaxed, workers=self.workers, seed=self.seed)

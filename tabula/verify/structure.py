@@ -1,0 +1,145 @@
+"""Structural checks of a program automaton.
+
+* **reachability** — every state can be reached from ``start`` (error);
+* **dead ends** — a state with no way out that is not a declared end (error); the declared ends are the
+  last visits of recordings that neither loop nor rejoin another recording;
+* **nondeterminism** — a state with two ways out on the same event, two ways out without an event, or a
+  branch attached without an event beside another way out (a *warning*: the program can still run, but
+  which way it goes is not determined by what happens). An unguarded way out beside guarded ones is
+  deterministic — an event, when it happens, takes its branch; otherwise the robot goes on — unless the
+  unguarded one is itself an attached branch;
+* **regions** — each sketched region (waypoint) of every recording is matched by the location of one of
+  that recording's states (or the state it rejoins): the location is the region or lies inside it in the
+  world (error). Needs the recordings' waypoints, so it runs only when verifying a case.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, Mapping, Sequence
+
+import networkx as nx
+
+from tabula.model import World
+from tabula.model.program import START, Program
+from tabula.program.render import describe_event, to_networkx
+
+__all__ = ["Finding", "check_structure", "declared_ends", "nondeterminism"]
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One structural finding: ``check`` names the check, ``severity`` is error or warning."""
+
+    check: Literal["reachability", "dead-end", "nondeterminism", "regions"]
+    severity: Literal["error", "warning"]
+    message: str
+    state: str | None = None
+    recording: int | None = None
+
+    def as_json(self) -> dict:
+        return {"check": self.check, "severity": self.severity, "message": self.message, "state": self.state,
+                "recording": self.recording}
+
+
+def _name(program: Program, state_id: str) -> str:
+    return f"{state_id} ({program.state(state_id).location})"
+
+
+def declared_ends(program: Program) -> set[str]:
+    """Last visits of recordings that neither loop nor rejoin."""
+    return {p.visits[-1] for p in program.recordings if p.visits and p.loop_to is None and p.rejoins is None}
+
+
+def _branch_starts(program: Program) -> dict[int, int]:
+    """Transition index -> recording index, for the transitions that attach a branch."""
+    out = {}
+    for part in program.recordings:
+        if part.kind != "branch":
+            continue
+        first = part.visits[0] if part.visits else part.rejoins
+        for i, t in enumerate(program.transitions):
+            if t.source == part.source and t.target == first and t.event == part.trigger and i not in out:
+                out[i] = part.index
+                break
+    return out
+
+
+def nondeterminism(program: Program) -> list[Finding]:
+    """States whose way out is not determined by the events (see the module docstring)."""
+    branches = _branch_starts(program)
+    findings = []
+    for state in program.states:
+        outs = [(i, t) for i, t in enumerate(program.transitions) if t.source == state.id]
+        reasons = []
+        by_event: dict[object, list[int]] = {}
+        for i, t in outs:
+            by_event.setdefault(t.event, []).append(i)
+        for event, idx in by_event.items():
+            if len(idx) < 2:
+                continue
+            targets = ", ".join(_name(program, program.transitions[i].target) for i in idx)
+            if event is None:
+                reasons.append(f"{len(idx)} ways out without an event (to {targets})")
+            else:
+                reasons.append(f"{len(idx)} ways out on the same event {describe_event(event)} (to {targets})")
+        if len(outs) > 1:
+            for i, t in outs:
+                if t.event is None and i in branches and len(by_event.get(None, ())) < 2:
+                    reasons.append(f"the branch of recording {branches[i]} (to {_name(program, t.target)}) has no "
+                                   f"event, beside {len(outs) - 1} other way(s) out")
+        if reasons:
+            rec = next((branches[i] for i, t in outs if i in branches and t.event is None), None)
+            hint = " (give the branch an event, e.g. 'if they say yes ...')" if rec is not None else ""
+            findings.append(Finding(
+                "nondeterminism", "warning",
+                f"state {_name(program, state.id)} is nondeterministic: {'; '.join(reasons)}; "
+                f"which way the robot goes is not determined{hint}",
+                state.id, rec,
+            ))
+    return findings
+
+
+def check_structure(
+    program: Program,
+    waypoints: Mapping[int, Sequence[str]] | None = None,
+    world: World | None = None,
+) -> list[Finding]:
+    """Every structural finding of ``program``; ``waypoints`` (recording index -> sketched regions) and
+    ``world`` enable the regions check."""
+    findings: list[Finding] = []
+    graph = to_networkx(program)
+    reachable = nx.descendants(graph, program.initial) | {program.initial}
+    for s in program.states:
+        if s.id not in reachable:
+            findings.append(Finding("reachability", "error",
+                                    f"state {_name(program, s.id)} cannot be reached from {START}", s.id,
+                                    s.recording if s.recording >= 0 else None))
+    ends = declared_ends(program)
+    for s in program.states:
+        if graph.out_degree(s.id) == 0 and s.id not in ends and s.id != program.initial:
+            findings.append(Finding("dead-end", "error",
+                                    f"state {_name(program, s.id)} has no way out and is not the end of a recording",
+                                    s.id, s.recording))
+    if graph.out_degree(program.initial) == 0:
+        findings.append(Finding("dead-end", "error", f"the {START} state has no way out: the program does nothing",
+                                program.initial))
+    findings.extend(nondeterminism(program))
+    if waypoints is not None:
+        findings.extend(_regions(program, waypoints, world))
+    return findings
+
+
+def _regions(program: Program, waypoints: Mapping[int, Sequence[str]], world: World | None) -> list[Finding]:
+    findings = []
+    for part in program.recordings:
+        states = [*part.visits, *([part.rejoins] if part.rejoins else [])]
+        locations = [program.state(s).location for s in states]
+        for n, region in enumerate(dict.fromkeys(waypoints.get(part.index, ())), 1):
+            hit = any(loc == region or (world is not None and loc in world and world.is_inside(loc, region))
+                      for loc in locations)
+            if not hit:
+                findings.append(Finding("regions", "error",
+                                        f"recording {part.index}: the sketched region {region!r} is not visited by any "
+                                        f"of its states ({', '.join(locations) or 'none'})", None, part.index))
+    return findings
