@@ -13,5 +13,5 @@ else
 fi
 python3 -m pip install -q --disable-pip-version-check -e '.[test]'
 if [ "${TABULA_BOOTSTRAP_NO_DEMO:-}" = "" ]; then
-  tabula validate examples/groceries.json
+  tabula synthesize examples/groceries.json
 fi

@@ -600,44 +600,56 @@ class Encoding:
             f.clause([-self.Mv[i], -self.Met[i]])
 
     def _cost(self) -> None:
+        """Cost literals are defined one way only (``condition -> literal``): they occur nowhere but
+        in the cost, which is minimised, or fixed at its minimum in the tie-breaking phase, so in
+        every model that matters each one is true exactly when its condition is."""
         f, p, a, N = self.f, self.p, self.a, self.N
         cands = p.candidates
         pen = p.penalties
         f.sink.comment("cost: actions and empty visits of first visits")
         for i in range(N):
             self.cost_terms.append((pen.new_action, self.NM[i]))
-            empty = self.Mv[i] if i == N - 1 else f.AND(K("empty", i), [self.Mv[i], -self.NM[i + 1]])
+            if i == N - 1:
+                empty = self.Mv[i]
+            else:
+                empty = f.var(K("empty", i))
+                f.clause([-self.Mv[i], self.NM[i + 1], empty])
             self.cost_terms.append((pen.empty_waypoint, empty))
-        f.sink.comment("creations (rule 5): Created(object, place)")
+        f.sink.comment("creations (rule 5): Created(object, place) once per trace")
         carry = p.carry_index
-        sources: dict[tuple[str, str], list[int]] = {}
+        sources: dict[tuple[str, str], list[list[int]]] = {}
         for o in a.objects:
             users = [g for g in a.nonmoves if o in cands[g].physical_args]
             for i in range(N):
-                use = f.OR(K("uses", i, o), [self.act(i, g) for g in users])
                 if carry in self.St[i]:
                     carried = self.St[i][carry].get(o, FALSE)
                 else:
                     carried = TRUE if p.initial_state[carry] == o else FALSE
-                remote = f.AND(K("nonlocal", i, o), [use, -carried])
+                if carried == TRUE:
+                    continue
+                remote = f.var(K("nonlocal", i, o))
+                for g in users:
+                    f.clause([-self.act(i, g), carried, remote])
                 for t in self.targets:
                     if t != o:
-                        sources.setdefault((o, t), []).append(f.AND(K("creates", i, o, t), [remote, self.At[i][t]]))
+                        sources.setdefault((o, t), []).append([remote, self.At[i][t]])
+        objects = set(a.objects)
         for t, g in a.moves.items():
             if not p.move_creates(t):
                 continue
-            sources.setdefault((t, p.start), []).append(self.act(0, g))
+            if t not in objects:  # only this move creates it: charge the move itself
+                self.cost_terms.extend((p.creation_cost(t), self.act(i, g)) for i in range(N))
+                continue
+            sources.setdefault((t, p.start), []).append([self.act(0, g)])
             for i in range(1, N):
                 for prev in self.targets:
                     if prev != t:
-                        sources.setdefault((t, prev), []).append(
-                            f.AND(K("move-creates", i, t, prev), [self.act(i, g), self.At[i - 1][prev]]))
-        self.created: dict[tuple[str, str], int] = {}
-        for pair, lits in sources.items():
-            lit = f.OR(K("created", *pair), lits)
-            if lit != FALSE:
-                self.created[pair] = lit
-                self.cost_terms.append((p.creation_cost(pair[0]), lit))
+                        sources.setdefault((t, prev), []).append([self.act(i, g), self.At[i - 1][prev]])
+        for pair, conditions in sources.items():
+            lit = f.var(K("created", *pair))
+            for cond in conditions:
+                f.clause([-c for c in cond] + [lit])
+            self.cost_terms.append((p.creation_cost(pair[0]), lit))
 
     def _closure(self) -> None:
         f, p, a, N = self.f, self.p, self.a, self.N

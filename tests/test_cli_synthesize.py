@@ -1,0 +1,115 @@
+"""`tabula synthesize` and `tabula bench` as a user runs them, and the bundled example scripts."""
+
+from __future__ import annotations
+
+import json
+import runpy
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import EXAMPLES_DIR, REFERENCE
+
+from tabula.cli import main
+
+GOLDEN = Path(__file__).parent / "golden" / "reference"
+
+
+def run(capsys, *argv):
+    capsys.readouterr()
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in GOLDEN.glob("*.txt")))
+def test_legacy_format_prints_the_oracle_end_to_end(capsys, name):
+    """Utterance parsing, sketch, synthesis and printing together, from the original case file."""
+    code, out, err = run(capsys, "synthesize", REFERENCE / "cases" / f"{name}.json", "--format", "legacy")
+    assert code == 0, err
+    assert out == (GOLDEN / f"{name}.txt").read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("fmt", ["text", "json", "dot", "legacy"])
+def test_output_is_identical_across_runs(capsys, fmt):
+    case = EXAMPLES_DIR / "groceries.json"
+    first = run(capsys, "synthesize", case, "--format", fmt)
+    second = run(capsys, "synthesize", case, "--format", fmt)
+    assert first[0] == 0 and first[1] == second[1] and first[1]
+
+
+def test_output_file_is_written_whole(capsys, tmp_path):
+    target = tmp_path / "program.json"
+    code, out, _ = run(capsys, "synthesize", EXAMPLES_DIR / "groceries.json", "--format", "json", "-o", target)
+    assert code == 0 and out == ""
+    assert json.loads(target.read_text())["format"] == "tabula-program/1"
+    assert [p.name for p in tmp_path.iterdir()] == ["program.json"]
+
+
+def test_no_admissible_trace_exits_1_with_the_reason(capsys, write_case):
+    case = {
+        "format": "tabula-case/1", "domain": "home",
+        "world": {"regions": ["home base", "garage", "kitchen"]},
+        "recordings": [{"utterance": "tell the story of Cinderella", "sketch": ["home base", "garage", "kitchen"]}],
+    }
+    code, out, err = run(capsys, "synthesize", write_case(case))
+    assert code == 1 and out == ""
+    assert err.splitlines() == [
+        "tabula synthesize: recording 0 has no admissible trace: core command 1 (tell(Cinderella)) can never run: "
+        "no reachable state has currLocation = 'person'"
+    ]
+
+
+def test_bad_input_exits_2_with_one_line_and_writes_nothing(capsys, tmp_path, write_case):
+    target = tmp_path / "out.txt"
+    code, out, err = run(capsys, "synthesize", write_case("{not json"), "-o", target)
+    assert code == 2 and out == "" and len(err.splitlines()) == 1 and "Traceback" not in err
+    assert "not JSON" in err and not target.exists()
+
+
+def test_unknown_backend_is_bad_input(capsys):
+    code, _, err = run(capsys, "synthesize", EXAMPLES_DIR / "groceries.json", "--backend", "simplex")
+    assert code == 2 and "unknown backend 'simplex'" in err
+
+
+def test_sketch_tail_after_the_loop_is_reported(capsys, write_case):
+    case = {
+        "format": "tabula-case/1", "domain": "home",
+        "world": {"regions": ["home base", "garage", "kitchen", "bedroom"]},
+        "recordings": [{"utterance": "", "sketch": ["home base", "garage", "kitchen", "garage", "bedroom"]}],
+    }
+    code, out, err = run(capsys, "synthesize", write_case(case))
+    assert code == 0
+    assert "bedroom not synthesized" in err
+    assert "then repeat from garage" in out
+
+
+def test_bench_prints_a_row_per_problem_and_backend(capsys):
+    code, out, err = run(capsys, "bench", REFERENCE / "cases" / "T1_groceries.json", "--repeat", "1", "--format", "json")
+    assert code == 0, err
+    rows = json.loads(out)
+    assert [(r["job"], r["backend"], r["status"], r["cost"], r["agree"]) for r in rows] == [
+        ("T1_groceries", "astar", "optimal", 2, True)
+    ]
+
+
+def test_bench_needs_something_to_run(capsys):
+    code, _, err = run(capsys, "bench")
+    assert code == 2 and "nothing to run" in err
+
+
+def test_quickstart_example_runs(capsys):
+    runpy.run_path(str(EXAMPLES_DIR / "quickstart.py"), run_name="__main__")
+    out = capsys.readouterr().out
+    assert "hints: ['put(groceries, _)']" in out and "cost: 2 (optimal)" in out
+
+
+def test_console_script_cold_start(tmp_path):
+    """The installed entry point works from another directory (no reading from the source tree)."""
+    result = subprocess.run(
+        [sys.executable, "-m", "tabula.cli", "synthesize", str(EXAMPLES_DIR / "groceries.json")],
+        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines()[1] == "  on approach: go to groceries"
