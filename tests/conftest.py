@@ -3,7 +3,7 @@
 Constants (importable as ``from conftest import REFERENCE`` because tests/ is not a package):
 
 * ``REPO`` — the source tree; ``EXAMPLES`` — the bundled example cases;
-* ``REFERENCE`` — the original suite in ../shared/reference; ``REFERENCE_CASES`` — its case files.
+* ``REFERENCE`` — the original suite's cases, copied into tests/reference; ``REFERENCE_CASES`` — its case files.
 
 Fixtures:
 
@@ -32,7 +32,7 @@ from tabula.errors import CaseFormatError, DomainError, InputError, SketchError,
 REPO = Path(__file__).resolve().parent.parent
 EXAMPLES_DIR = REPO / "examples"
 EXAMPLES = sorted(EXAMPLES_DIR.glob("*.json"))
-REFERENCE = Path(__file__).resolve().parent.parent.parent / "shared" / "reference"
+REFERENCE = Path(__file__).resolve().parent / "reference"
 REFERENCE_CASES = sorted((REFERENCE / "cases").glob("*.json"))
 SHIPPED_DOMAINS = ("home", "office", "store", "hospital")
 

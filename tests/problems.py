@@ -18,7 +18,7 @@ from tabula.model.load import load_case
 from tabula.session import Session
 from tabula.synthesis import TraceProblem
 
-REFERENCE_CASES = sorted((Path(__file__).resolve().parents[2] / "shared" / "reference" / "cases").glob("*.json"))
+REFERENCE_CASES = sorted((Path(__file__).resolve().parent / "reference" / "cases").glob("*.json"))
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,8 @@ from tabula.session import Session
 from tabula.synthesis import Status, evaluate
 
 GOLDEN = Path(__file__).parent / "golden" / "reference"
-ORACLES = Path(__file__).resolve().parents[2] / "shared" / "reference" / "oracles"
+SHARED = Path(__file__).resolve().parents[2] / "shared" / "reference"
+ORACLES = SHARED / "oracles"
 IDS = [p.stem for p in REFERENCE_CASES]
 
 
@@ -50,7 +51,9 @@ def test_every_recording_optimal_and_admissible(case_session):
 
 
 @pytest.mark.parametrize("name", IDS)
-def test_golden_files_are_the_oracles(name):
+def test_golden_files_and_cases_are_the_reference_suite(name):
     if not ORACLES.is_dir():
-        pytest.skip("reference oracles not next to the clone")
+        pytest.skip("../shared/reference is not next to the clone: nothing to compare the copies with")
     assert (GOLDEN / f"{name}.txt").read_bytes() == (ORACLES / f"{name}.txt").read_bytes()
+    here = Path(__file__).parent / "reference" / "cases" / f"{name}.json"
+    assert here.read_bytes() == (SHARED / "cases" / f"{name}.json").read_bytes()

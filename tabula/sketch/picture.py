@@ -78,7 +78,7 @@ _FONT = {
     'u': '0000111111130d0000', 'v': '00001111110a040000', 'w': '0000111115150a0000', 'x': '0000110a040a110000', 'y': '0000111111110f010e',
     'z': '00001f0204081f0000', '{': '020404080404020000', '|': '040404040404040000', '}': '080404020404080000', '~': '000008150200000000',
     '·': '000000040000000000', '•': '00000e0e0e00000000', '…': '000000000015000000', '←': '0004081f0804000000', '→': '0004021f0204000000',
-    '↻': '0e111010110e000000',
+    '↻': '020f1210110e000000', '“': '050a0a000000000000', '”': '0a0a14000000000000',
 }
 
 GLYPH_ROWS = 9
@@ -90,7 +90,7 @@ LINE = 11  # line height at size 1
 def _glyph(ch: str) -> list[int]:
     code = _FONT.get(ch)
     if code is None:
-        code = _FONT.get({"“": '"', "”": '"', "‘": "'", "’": "'", "–": "-", "—": "-", "²": "2"}.get(ch, "?"), _FONT["?"])
+        code = _FONT.get({"‘": "'", "’": "'", "–": "-", "—": "-", "²": "2"}.get(ch, "?"), _FONT["?"])
     return [int(code[i : i + 2], 16) for i in range(0, 18, 2)]
 
 
@@ -521,6 +521,37 @@ MAX_MAP_HEIGHT = 720
 ROW = 22  # panel row height
 
 
+def _label_point(polygon) -> tuple[float, float]:
+    """A point well inside a region (its pole of inaccessibility), where its label goes."""
+    from shapely.ops import polylabel
+
+    if polygon.geom_type == "MultiPolygon":
+        polygon = max(polygon.geoms, key=lambda g: g.area)
+    p = polylabel(polygon, tolerance=0.05)
+    c = polygon.centroid
+    if polygon.contains(c) and polygon.exterior.distance(c) >= 0.75 * polygon.exterior.distance(p):
+        return (c.x, c.y)  # the centroid reads better when it is about as deep inside
+    return (p.x, p.y)
+
+
+def _event_phrase(trigger) -> str:
+    """How a program event reads in a sentence: "someone approaches", 'it hears "yes"'."""
+    from tabula.model import Speech
+    from tabula.program.render import describe_event
+
+    if trigger is None:
+        return ""
+    if trigger.args and all(isinstance(a, Speech) for a in trigger.args):
+        return "it hears " + " ".join(f"“{a.text}”" for a in trigger.args)
+    if trigger.action == "when_approach":
+        return "someone approaches"
+    return describe_event(trigger)
+
+
+def _short(text: str, limit: int) -> str:
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
 def _darker(c: Colour, f: float = 0.6) -> Colour:
     return (int(c[0] * f), int(c[1] * f), int(c[2] * f))
 
@@ -718,7 +749,14 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
                        cls="region avoid" if region.avoid else "region", attrs=attrs))
         if region.avoid:
             _hatch(scene, polygon, frame, colour)
-        anchors[region.name] = frame(*anchor_point(polygon))
+            bx0, by0, bx1, _ = polygon.bounds
+            anchors[region.name] = frame((bx0 + bx1) / 2, by0)
+        else:
+            free = polygon
+            for other in case.world.regions:
+                if other.avoid and other.name in polygons:
+                    free = free.difference(polygons[other.name])
+            anchors[region.name] = frame(*_label_point(free if not free.is_empty else polygon))
 
     # -- sketches
     sequences = [_sketch_sequence(case, i, occupancy) for i in range(len(case.recordings))]
@@ -752,15 +790,17 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
         if region.name not in anchors:
             continue
         ax, ay = anchors[region.name]
+        if region.avoid:
+            scene.add(Text(ax, ay + 20, f"{region.name} (avoid)", size=2, bold=True, fill=AVOID_COLOUR, anchor="middle",
+                           halo=WHITE, cls="region-label region-avoid", attrs=(("data-region", region.name),)))
+            continue
         scene.add(Text(ax, ay - 4, region.name, size=2, bold=True, fill=INK, anchor="middle", halo=WHITE,
                        cls="region-label", attrs=(("data-region", region.name),)))
         bottom = ay
         current = world.region(region.name) if world.is_region(region.name) else region
         if region.avoid:
-            scene.add(Text(ax, ay + 16, "AVOID", size=2, bold=True, fill=AVOID_COLOUR, anchor="middle", halo=WHITE,
-                           cls="region-avoid"))
-            bottom = ay + 18
-        elif current.objects:
+            continue
+        if current.objects:
             scene.add(Text(ax, ay + 16, _objects_text(current.objects), size=2, fill=MUTED, anchor="middle",
                            halo=WHITE, cls="region-objects", attrs=(("data-region", region.name),)))
             bottom = ay + 18
@@ -773,19 +813,27 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
         region = world.region_of(step.location) if step.location in world else step.location
         if region in anchors:
             by_region.setdefault(region, []).append(step)
-    radius = 12
+    radius = 11
     for region, group in by_region.items():
         ax = anchors[region][0]
-        cy = label_bottom[region] + 8 + radius
-        total = len(group) * (2 * radius + 6) - 6
         for k, step in enumerate(group):
-            cx = ax - total / 2 + radius + k * (2 * radius + 6)
+            cy = label_bottom[region] + 8 + radius + k * (2 * radius + 5)
             colour = RECORDING_COLOURS[step.recording % len(RECORDING_COLOURS)]
+            caption = _short("; ".join(describe_action(a) for a in step.actions), 30)
+            if step.location != region:
+                caption = f"{step.location}: {caption}"
+                caption = _short(caption, 34)
+            row_w = 2 * radius + (6 + text_width(caption, 2) if caption else 0)
+            left = min(max(ax - row_w / 2, frame.left + 4), frame.left + frame.width - 4 - row_w)
+            cx = left + radius
             attrs = (("data-step", str(step.number)), ("data-location", step.location),
                      ("data-recording", str(step.recording)))
             scene.add(Circle(cx, cy, radius, fill=colour, stroke=WHITE, stroke_width=2.5, cls="step", attrs=attrs))
             scene.add(Text(cx, cy + 7, str(step.number), size=2, bold=True, fill=WHITE, anchor="middle",
                            cls="step-label", attrs=(("data-step", str(step.number)),)))
+            if caption:
+                scene.add(Text(cx + radius + 6, cy + 7, caption, size=2, fill=_darker(colour, 0.8), halo=WHITE,
+                               cls="step-caption", attrs=(("data-step", str(step.number)),)))
 
     # -- scale bar
     metres = next((m for m in (1, 2, 5, 10, 20, 50) if m * scale >= 70), 50)
@@ -836,13 +884,13 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
         else:
             head = f"Recording {i + 1}: a branch at {at(part.source)}"
         row(head, bold=True, colour=colour, x=MARGIN + 34, cls="panel-head")
-        row(f'said: "{rec.utterance}"' if rec.utterance else "said nothing (a sketch only)", colour=MUTED)
+        row(f"said: “{rec.utterance}”" if rec.utterance else "said nothing (a sketch only)", colour=MUTED)
         row("sketch: " + " → ".join(sequences[i]), colour=MUTED)
         outcome = outcomes.get(i)
         if part is not None:
-            event = describe_event(part.trigger)
+            event = _event_phrase(part.trigger)
             if part.kind == "main":
-                row(f"waits until: {event}, then" if event else "starts right away")
+                row(f"waits until {event}, then:" if event else "starts right away:")
             elif event:
                 row(f"when {event} at {at(part.source)}:")
             else:
@@ -851,7 +899,10 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
                 step = state_step[state_id]
                 badge(step, indent + 11)
                 acts = "; ".join(describe_action(a) for a in step.actions) or "nothing to do (passes through)"
-                row(f"at {step.location}: {acts}", x=indent + 30)
+                where = step.location
+                if where in world and world.region_of(where) != where:
+                    where = f"{where} (in {world.region_of(where)})"
+                row(f"at {where}: {acts}", x=indent + 30)
             if part.loop_to:
                 row(f"↻ then repeat from {at(part.loop_to)}", bold=True)
             elif part.rejoins:

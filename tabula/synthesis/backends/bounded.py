@@ -531,19 +531,32 @@ class Encoding:
         self._closure()
 
     def _state(self) -> None:
+        """One-hot state of the variables that are written and read (by a precondition, or the
+        carried item by locality). The robot's location, written by moves only, is the visit
+        location itself: ``State(i, loc, x) = At(i - 1, x)``."""
         f, p, a, N = self.f, self.p, self.a, self.N
         cands = p.candidates
         init = p.initial_state
         f.sink.comment("robot state (rule 4): State(i, v, value) before position i")
-        self.St: list[dict[int, dict]] = []
+        read = {v for g in self.C for v, _ in cands[g].pre} | {p.carry_index}
+        tracked = [v for v in a.written if v in read]
+        self.St: list[dict[int, dict]] = [{v: {val: (TRUE if val == init[v] else FALSE) for val in a.domains[v]}
+                                           for v in tracked}]
         self.Wt: list[dict[int, int]] = []
-        self.St.append({v: {val: (TRUE if val == init[v] else FALSE) for val in a.domains[v]} for v in a.written})
-        writers_of = {v: [g for g in self.C if any(w == v for w, _ in cands[g].post)] for v in a.written}
+        writers_of = {v: [g for g in self.C if any(w == v for w, _ in cands[g].post)] for v in tracked}
+        loc = p.location_index
+        alias = loc in tracked and all(
+            cands[g].is_move and (loc, cands[g].action.args[0]) in cands[g].post for g in writers_of[loc]
+        )
         for i in range(N):
             nxt: dict[int, dict] = {}
             wt: dict[int, int] = {}
-            for v in a.written:
+            for v in tracked:
                 writers = writers_of[v]
+                if v == loc and alias:
+                    wt[v] = self.Mv[i]
+                    nxt[v] = {val: self.At[i].get(val, FALSE) for val in a.domains[v]}
+                    continue
                 wt[v] = f.OR(K("writes", i, v), [self.act(i, g) for g in writers])
                 row = {}
                 for val in a.domains[v]:
@@ -738,14 +751,14 @@ class Encoding:
         f.implies(self.LASSO, gw[self.m])
         f.implies(self.LASSO, gh[self.k])
         f.sink.comment("replay preconditions: a variable not yet written in the cycle has its end value")
-        wr = {v: FALSE for v in a.written}
+        wr = {v: FALSE for v in self.St[N]}
         for i in range(N):
             for g in self.C:
                 for v, val in cands[g].pre:
                     if v in self.St[N]:
                         f.clause([-self.Inc[0][i], -self.act(i, g), wr[v]] + self.holds(N, v, val))
             wr = {v: f.OR(K("cycle-wrote", i + 1, v), [wr[v], f.AND(K("cycle-writes", i, v), [self.InC[i], self.Wt[i][v]])])
-                  for v in a.written}
+                  for v in self.St[N]}
 
     def _round_step(self, name: str, r: int, i: int, ge: list[int], hit: list[int], n: int) -> list[int]:
         f = self.f

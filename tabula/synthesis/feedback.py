@@ -1,0 +1,237 @@
+"""Feedback on a synthesized program: what the synthesizer guessed, created, left open or could not do.
+
+:func:`feedback` returns one :class:`FeedbackWarning` per finding, in recording order:
+
+* ``guess`` — a hole (an argument the person left out) filled by a choice among several equally cheap
+  candidates. Found by re-solving the recording with the hole pinned to each other entity of its
+  category (the problem is otherwise unchanged: same move targets, same candidate actions); every entity
+  that reaches the same optimal cost is named. The tie-breaking rule (catalog order) picked the first.
+* ``created`` — every object the synthesis added to the world (``result.created``).
+* ``nondeterminism`` — every state whose way out the events do not determine (a branch without an event).
+* ``conflict`` — for an infeasible recording, a minimal set of its requirements (sketched waypoints, core
+  commands, detached entities) that cannot hold together: removing any one of them makes the recording
+  feasible. Found by deletion with the exact A* backend (infeasibility is monotone: a trace meeting a
+  set of requirements meets each subset), so the set is minimal, and among sets of at most
+  :data:`EXHAUSTIVE_LIMIT` requirements also the smallest.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from itertools import combinations
+from typing import TYPE_CHECKING, Literal
+
+from tabula.model import ActionCall, CommandHint, Hole, Speech
+from tabula.synthesis.problem import TraceProblem
+from tabula.synthesis.result import Status, SynthesisResult
+
+if TYPE_CHECKING:  # pragma: no cover
+    from tabula.session import Outcome, Session
+
+__all__ = ["FeedbackWarning", "Requirement", "feedback", "guesses", "creations", "conflict", "minimal_conflict",
+           "EXHAUSTIVE_LIMIT"]
+
+EXHAUSTIVE_LIMIT = 6
+"""Up to this many requirements, the conflict search also tries every smaller subset (smallest set)."""
+
+
+@dataclass(frozen=True)
+class FeedbackWarning:
+    """One piece of feedback. ``kind``: guess, created, nondeterminism, conflict."""
+
+    kind: Literal["guess", "created", "nondeterminism", "conflict"]
+    recording: int | None
+    message: str
+    details: tuple[str, ...] = ()
+
+    def as_json(self) -> dict:
+        return {"kind": self.kind, "recording": self.recording, "message": self.message, "details": list(self.details)}
+
+
+@dataclass(frozen=True)
+class Requirement:
+    """A requirement of a trace problem: ``kind`` waypoint, command or detached, ``index`` its position."""
+
+    kind: Literal["waypoint", "command", "detached"]
+    index: int
+    text: str
+
+    def describe(self) -> str:
+        if self.kind == "waypoint":
+            return f"visiting {self.text!r} (waypoint {self.index + 1} of the sketch)"
+        if self.kind == "command":
+            return f"doing {self.text} (command {self.index + 1} of the utterance)"
+        return f"using {self.text!r} (named in the utterance)"
+
+
+def _solve(problem: TraceProblem, time_limit: float) -> SynthesisResult:
+    from tabula.synthesis.backends.astar import AStarBackend
+
+    return AStarBackend().solve(problem, time_limit=time_limit)
+
+
+# ---------------------------------------------------------------- guesses
+
+
+def _hint_actions(problem: TraceProblem, result: SynthesisResult) -> list[int | None]:
+    """For each hint, the index of the trace action that matches it (in-order greedy matching)."""
+    found: list[int | None] = [None] * len(problem.hints)
+    k = 0
+    for i, action in enumerate(result.trace.actions):  # type: ignore[union-attr]
+        if k >= len(problem.hints):
+            break
+        g = problem.by_action.get(action)
+        if g is not None and g.index in problem.hint_matches[k]:
+            found[k] = i
+            k += 1
+    return found
+
+
+def _describe_call(call: ActionCall) -> str:
+    return call.describe()
+
+
+def guesses(outcome: "Outcome", time_limit: float = 10.0) -> list[FeedbackWarning]:
+    """Holes of ``outcome`` filled by a choice among equally cheap candidates."""
+    problem, result = outcome.problem, outcome.result
+    if not result.ok or result.cost is None:
+        return []
+    domain = problem.domain
+    out = []
+    for j, position in enumerate(_hint_actions(problem, result)):
+        if position is None:
+            continue
+        action = result.trace.actions[position]  # type: ignore[union-attr]
+        hint = problem.hints[j]
+        alt = next((a for a in hint.alternatives if problem.matches_hint(action, CommandHint(alternatives=(a,)))), None)
+        if alt is None:
+            continue
+        for hole in alt.holes:
+            chosen = action.args[hole]
+            if isinstance(chosen, Speech):
+                continue
+            category = alt.args[hole].category  # type: ignore[union-attr]
+            equal = []
+            for candidate in domain.entities_of(category):
+                if candidate == chosen:
+                    continue
+                pinned = alt.model_copy(update={"args": alt.args[:hole] + (candidate,) + alt.args[hole + 1:]})
+                hints = problem.hints[:j] + (CommandHint(alternatives=(pinned,)),) + problem.hints[j + 1:]
+                other = _solve(dataclasses.replace(problem, hints=hints), time_limit)
+                if other.status is Status.optimal and other.cost is not None and other.cost.total == result.cost.total:
+                    equal.append(candidate)
+            if equal:
+                names = [chosen, *equal]
+                param = domain.action(alt.action).params[hole].name
+                out.append(FeedbackWarning(
+                    "guess", outcome.index,
+                    f"recording {outcome.index}: command {j + 1} {_describe_call(alt)}: the {param} was guessed: "
+                    f"{chosen} was chosen among equally cheap {', '.join(names)} (cost {result.cost.total}); "
+                    f"name the one you mean",
+                    tuple(names),
+                ))
+    return out
+
+
+# ---------------------------------------------------------------- creations
+
+
+def creations(outcome: "Outcome") -> list[FeedbackWarning]:
+    """Every object the synthesis of ``outcome`` adds to the world."""
+    out = []
+    world = outcome.world_before
+    for name, place in outcome.result.created:
+        again = " another" if world.placed_by_user(name) else ""
+        out.append(FeedbackWarning(
+            "created", outcome.index,
+            f"recording {outcome.index}: creates{again} {name!r} at {place!r}: the world has no {name!r} there "
+            f"(add it to the world, or say where it is)",
+            (name, place),
+        ))
+    return out
+
+
+# ---------------------------------------------------------------- conflicts
+
+
+def _requirements(problem: TraceProblem) -> list[Requirement]:
+    reqs = [Requirement("waypoint", i, w) for i, w in enumerate(problem.waypoints)]
+    for j, hint in enumerate(problem.hints):
+        reqs.append(Requirement("command", j, " or ".join(_describe_call(a) for a in hint.alternatives)))
+    reqs += [Requirement("detached", i, e) for i, e in enumerate(problem.detached)]
+    return reqs
+
+
+def _restrict(problem: TraceProblem, keep: list[Requirement]) -> TraceProblem:
+    waypoints = tuple(problem.waypoints[r.index] for r in keep if r.kind == "waypoint")
+    hints = tuple(problem.hints[r.index] for r in keep if r.kind == "command")
+    detached = tuple(problem.detached[r.index] for r in keep if r.kind == "detached")
+    return dataclasses.replace(problem, waypoints=waypoints, hints=hints, detached=detached)
+
+
+def minimal_conflict(problem: TraceProblem, time_limit: float = 10.0) -> list[Requirement] | None:
+    """A minimal infeasible set of ``problem``'s requirements, or None if the problem is not proven infeasible."""
+    cache: dict[tuple, bool] = {}
+
+    def infeasible(keep: list[Requirement]) -> bool:
+        if not keep:
+            return False  # nothing required: the robot may stay where it is
+        key = tuple((r.kind, r.index) for r in keep)
+        if key not in cache:
+            cache[key] = _solve(_restrict(problem, keep), time_limit).status is Status.infeasible
+        return cache[key]
+
+    current = _requirements(problem)
+    if not infeasible(current):
+        return None
+    for r in list(current):
+        trial = [x for x in current if x != r]
+        if infeasible(trial):
+            current = trial
+    if len(current) > 1 and len(_requirements(problem)) <= EXHAUSTIVE_LIMIT:
+        everything = _requirements(problem)
+        for size in range(1, len(current)):
+            for subset in combinations(everything, size):
+                if infeasible(list(subset)):
+                    return list(subset)
+    return current
+
+
+def conflict(outcome: "Outcome", time_limit: float = 10.0) -> list[FeedbackWarning]:
+    """For an infeasible recording, the smallest set of requirements that cannot hold together, in words."""
+    if outcome.result.ok or outcome.result.status is not Status.infeasible:
+        return []
+    core = minimal_conflict(outcome.problem, time_limit)
+    if not core:
+        return []
+    said = "; ".join(r.describe() for r in core)
+    if len(core) == 1:
+        message = (f"recording {outcome.index}: this requirement cannot be met: {said} "
+                   f"({outcome.result.reason or 'no admissible trace'})")
+    else:
+        message = (f"recording {outcome.index}: these {len(core)} requirements cannot all hold together: {said}; "
+                   f"dropping any one of them makes a program possible")
+    return [FeedbackWarning("conflict", outcome.index, message, tuple(r.describe() for r in core))]
+
+
+# ---------------------------------------------------------------- all
+
+
+def feedback(session: "Session", time_limit: float = 10.0) -> tuple[FeedbackWarning, ...]:
+    """Every warning about ``session``'s synthesis, recording by recording (see the module docstring)."""
+    out: list[FeedbackWarning] = []
+    for outcome in session.outcomes:
+        if outcome.ok:
+            out += guesses(outcome, time_limit)
+            out += creations(outcome)
+        else:
+            out += conflict(outcome, time_limit)
+    program = session.program
+    if program is not None:
+        from tabula.verify.structure import nondeterminism
+
+        for finding in nondeterminism(program):
+            out.append(FeedbackWarning("nondeterminism", finding.recording, finding.message,
+                                       (finding.state,) if finding.state else ()))
+    return tuple(out)
