@@ -315,3 +315,22 @@ def test_astar_matches_brute_force_on_generated_problems(p):
         if len(result.trace.actions) <= bound:
             assert (result.cost.total, len(result.trace.actions)) == best[:2]
             assert tuple(p.by_action[a].index for a in result.trace.actions) == best[2]
+
+
+def test_exhausted_search_names_the_requirement_it_could_not_meet():
+    """Relaxed reachability passes (lock's precondition is reachable) but no order works: once the robot
+    locks itself at a it can no longer travel to the next waypoint."""
+    from tabula.model import ActionSchema, ActionType, Parameter, ParamRef
+
+    lock = ActionSchema(
+        name="lock", types=(ActionType.command,), params=(Parameter(name="at", category="room"),),
+        preconditions={"currLocation": ParamRef(param="at")}, postconditions={"canTravel": False},
+    )
+    domain = HOME.model_copy(update={"actions": HOME.actions + (lock,)})
+    world = World(regions=(Region(name="kitchen"), Region(name="garage"), Region(name="home base")))
+    p = build_problem(domain, world, waypoints_from_regions(["home base", "kitchen", "garage"]),
+                      hints(command("lock", "kitchen"), command("say", Speech(text="hi"))))
+    assert p.relaxed_applicable  # the relaxation cannot see it
+    r = solve(p)
+    assert r.status is Status.infeasible
+    assert r.reason == "waypoint 2 ('garage') cannot be reached with every earlier requirement met"

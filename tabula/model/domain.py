@@ -37,9 +37,19 @@ NOTHING = ""
 
 
 class Frozen(BaseModel):
-    """Base of every model: immutable and strict about unknown fields."""
+    """Base of every model: immutable and strict about unknown fields.
+
+    Derived lookups are ``functools.cached_property``s; a copy drops them, so that
+    ``model_copy(update=...)`` never carries a lookup of the original's fields.
+    """
 
     model_config = ConfigDict(frozen=True, extra="forbid")
+
+    def model_copy(self, *, update=None, deep: bool = False):  # type: ignore[override]
+        copy = super().model_copy(update=update, deep=deep)
+        for name in [k for k in copy.__dict__ if k not in type(self).model_fields]:
+            del copy.__dict__[name]
+        return copy
 
 
 class ActionType(str, Enum):

@@ -12,8 +12,9 @@ The rules (also in ``docs/maps.md``):
 * **Passes.** A polyline is cut into *passes*: maximal stretches of the line inside one ordinary
   region. A pass is a **visit** when the line runs at least :data:`MIN_VISIT_LENGTH` metres inside
   the region, or when it holds the first or the last point of the polyline (where the finger
-  went down or lifted). Shorter passes are clips through a corner and are dropped. Point
-  contacts (touching a corner or an edge) are never visits. Points in no region are ignored.
+  went down or lifted). Shorter passes are clips through a corner and are dropped. Touching a
+  corner or running along an edge is not being inside (only the polygon's interior counts), so
+  it is never a visit. Points in no region are ignored.
 * **Sequence.** The regions of the visits, in order, with consecutive repeats merged (leaving a
   region into unlabelled space and coming back is one visit, as is dwelling in it). The first
   visit is the start point (``waypoints_from_regions`` drops it).
@@ -106,6 +107,9 @@ def region_polygon(region: Region, field: str) -> Polygon:
     if not all(math.isfinite(c) for xy in corners for c in xy):
         raise WorldError(f"{field}.polygon", region.name, "polygon corners must be finite numbers")
     polygon = Polygon(region.polygon)
+    if polygon.convex_hull.area < MIN_REGION_AREA:
+        raise WorldError(f"{field}.polygon", region.name,
+                         f"empty polygon (area {polygon.convex_hull.area:.3g} m², at least {MIN_REGION_AREA} needed)")
     if not polygon.is_valid:
         from shapely.validation import explain_validity
 
@@ -194,6 +198,14 @@ def _line_parts(geom: BaseGeometry) -> list[LineString]:
     return parts
 
 
+def _interior_parts(segment: LineString, polygon: Polygon) -> list[LineString]:
+    """The pieces of a segment inside a polygon, without stretches that only run along its outline."""
+    parts = []
+    for part in _line_parts(segment.intersection(polygon)):
+        parts.extend(_line_parts(part.difference(polygon.boundary)) if part.intersects(polygon.boundary) else [part])
+    return [p for p in parts if p.length > _EPS]
+
+
 def sketch_passes(points: Sequence[tuple[float, float]], polygons: dict[str, Polygon]) -> list[Pass]:
     """Every pass of the polyline through the given (non-overlapping) polygons, in order along the line.
 
@@ -211,7 +223,7 @@ def sketch_passes(points: Sequence[tuple[float, float]], polygons: dict[str, Pol
         for name, polygon in polygons.items():
             if not segment.intersects(polygon):
                 continue
-            for part in _line_parts(segment.intersection(polygon)):
+            for part in _interior_parts(segment, polygon):
                 a, b = part.coords[0], part.coords[-1]
                 t0 = math.hypot(a[0] - x0, a[1] - y0)
                 t1 = math.hypot(b[0] - x0, b[1] - y0)
@@ -251,7 +263,7 @@ def _check_avoid(pts: list[tuple[float, float]], world: World, polygons: dict[st
                 raise SketchError(f"{field}.polyline[{k}]", list(point),
                                   f"the sketch enters the avoid region {name!r}: point {k} lies inside it")
             if k + 1 < len(pts) and pts[k + 1] != point:
-                inside = polygon.intersection(LineString([point, pts[k + 1]])).length
+                inside = sum(p.length for p in _interior_parts(LineString([point, pts[k + 1]]), polygon))
                 if inside > _EPS:
                     raise SketchError(
                         f"{field}.polyline[{k}]", list(point),

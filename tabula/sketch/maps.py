@@ -371,10 +371,12 @@ def write_bytes_atomic(data: bytes, output: str | Path) -> None:
     """Write ``data`` to ``output`` whole or not at all (temporary file in the same folder, then rename)."""
     target = Path(output)
     directory = target.parent if str(target.parent) else Path(".")
+    mode = target.stat().st_mode & 0o777 if target.is_file() else 0o644  # mkstemp would leave 0600
     fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
+        os.chmod(tmp, mode)
         os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -516,7 +516,7 @@ MUTED: Colour = (88, 88, 100)
 WHITE: Colour = (255, 255, 255)
 
 MARGIN = 24
-MAX_MAP_WIDTH = 1150
+MAX_MAP_WIDTH = 1300
 MAX_MAP_HEIGHT = 720
 ROW = 22  # panel row height
 
@@ -749,13 +749,13 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
                        cls="region avoid" if region.avoid else "region", attrs=attrs))
         if region.avoid:
             _hatch(scene, polygon, frame, colour)
-            bx0, by0, bx1, _ = polygon.bounds
-            anchors[region.name] = frame((bx0 + bx1) / 2, by0)
+            bx0, _, bx1, by1 = polygon.bounds
+            anchors[region.name] = frame((bx0 + bx1) / 2, by1)
         else:
             free = polygon
             for other in case.world.regions:
                 if other.avoid and other.name in polygons:
-                    free = free.difference(polygons[other.name])
+                    free = free.difference(polygons[other.name].buffer(28 / scale))
             anchors[region.name] = frame(*_label_point(free if not free.is_empty else polygon))
 
     # -- sketches
@@ -791,7 +791,7 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
             continue
         ax, ay = anchors[region.name]
         if region.avoid:
-            scene.add(Text(ax, ay + 20, f"{region.name} (avoid)", size=2, bold=True, fill=AVOID_COLOUR, anchor="middle",
+            scene.add(Text(ax, ay - 7, f"{region.name} (avoid)", size=2, bold=True, fill=AVOID_COLOUR, anchor="middle",
                            halo=WHITE, cls="region-label region-avoid", attrs=(("data-region", region.name),)))
             continue
         scene.add(Text(ax, ay - 4, region.name, size=2, bold=True, fill=INK, anchor="middle", halo=WHITE,
@@ -904,13 +904,15 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
                     where = f"{where} (in {world.region_of(where)})"
                 row(f"at {where}: {acts}", x=indent + 30)
             if part.loop_to:
-                row(f"↻ then repeat from {at(part.loop_to)}", bold=True)
+                row(f"then repeat from {at(part.loop_to)}", bold=True)
             elif part.rejoins:
-                row(f"→ then continue at {at(part.rejoins)}", bold=True)
+                row(f"then continue at {at(part.rejoins)}", bold=True)
             else:
                 row("then stop", bold=True)
         elif outcome is not None and not outcome.ok:
             row(f"no program: {outcome.result.reason}", colour=AVOID_COLOUR)
+        elif outcome is not None:
+            row(f"trace: {outcome.result.trace}", colour=MUTED)
         elif session is not None:
             row("not synthesized", colour=AVOID_COLOUR)
     if note:

@@ -192,6 +192,32 @@ class TraceProblem:
         return p.creation + (p.duplicate_creation if self.world.placed_by_user(name) else 0)
 
     @cached_property
+    def relevant(self) -> frozenset[int]:
+        """Candidates that can matter: those matching a hint or taking a detached entity, moves, and
+        (backward, to a fixpoint) every candidate achieving a precondition of a relevant one.
+
+        Deleting an irrelevant action from an admissible trace keeps it admissible (no relevant
+        precondition depends on its effects, it matches nothing, it only adds cost), so a search may
+        skip irrelevant actions except where one would save an empty-waypoint penalty.
+        """
+        found = {g.index for g in self.moves}
+        for matches in (*self.hint_matches, *self.detached_matches):
+            found |= matches
+        achievers: dict[tuple[int, object], set[int]] = {}
+        for g in self.candidates:
+            for fact in g.post:
+                achievers.setdefault(fact, set()).add(g.index)
+        frontier = list(found)
+        while frontier:
+            g = self.candidates[frontier.pop()]
+            for fact in g.pre:
+                for index in achievers.get(fact, ()):
+                    if index not in found:
+                        found.add(index)
+                        frontier.append(index)
+        return frozenset(found)
+
+    @cached_property
     def relaxed_applicable(self) -> frozenset[int]:
         """Candidates whose preconditions can ever hold, ignoring that effects overwrite each other
         (a delete relaxation): a candidate outside this set never runs in any trace."""

@@ -165,6 +165,8 @@ class _Search:
         p = self.p
         if not p.enabled(g, node.state):
             return None
+        if g.index not in self.p.relevant and (node.has_action or self.na >= self.ew):
+            return None  # see TraceProblem.relevant: such an action can be deleted from any trace
         wi, hk, det = self.progress(g, node.wi, node.hk, node.det)
         useless = not g.post and hk == node.hk and det == node.det and not self.may_match_later(g, node.hk)
         if useless and (node.has_action or self.na >= self.ew):

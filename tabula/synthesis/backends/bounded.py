@@ -477,7 +477,6 @@ class Encoding:
         self.J = len(problem.detached)
         self.cost_terms: list[tuple[int, int]] = []
         self.length_terms: list[tuple[int, int]] = []
-        self.lex_round = 0
         self._build()
 
     # ---- helpers
@@ -829,18 +828,23 @@ class Encoding:
                     for n in range(len(C)):
                         f.clause([-rep, -period[q], -self.FA[t - q][n], self.FA[t][n]])
 
-    def add_lex_less(self, trace: Sequence[int]) -> None:
-        """Require a trace lexicographically smaller than ``trace`` (candidate indices)."""
-        f = self.f
-        self.lex_round += 1
-        r = self.lex_round
-        eq = TRUE
-        options = []
-        for t, g in enumerate(trace):
-            smaller = [self.FA[t][n] for n, h in enumerate(self.C) if h < g]
-            options.append(f.AND(K("lex-less", r, t), [eq, f.OR(K("lex-smaller", r, t), smaller)]))
-            eq = f.AND(K("lex-equal", r, t + 1), [eq, self.FA[t][self.col[g]]])
-        f.clause(options)
+    def lex_chunks(self, length: int, limit: int = 1 << 48) -> list[tuple[int, int]]:
+        """Position ranges ``[t0, t1)`` whose lexicographic weights stay below ``limit``."""
+        base = max(2, len(self.C))
+        width = 1
+        while base ** (width + 1) < limit:
+            width += 1
+        return [(t, min(length, t + width)) for t in range(0, length, width)]
+
+    def lex_terms(self, t0: int, t1: int) -> list[tuple[int, int]]:
+        """``sum_t rank(trace[t]) * B^(t1-1-t)``: minimal exactly at the lexicographically smallest
+        ``trace[t0:t1]`` (ranks are candidate order, ``B`` the number of candidates)."""
+        base = max(2, len(self.C))
+        return [(n * base ** (t1 - 1 - t), self.FA[t][n]) for t in range(t0, t1) for n in range(1, len(self.C))]
+
+    def fix_trace(self, t0: int, indices: Sequence[int]) -> None:
+        for t, g in enumerate(indices, start=t0):
+            self.f.clause([self.FA[t][self.col[g]]])
 
 
 # ---------------------------------------------------------------- decoding
@@ -906,17 +910,15 @@ def decode(enc: Encoding, value: Callable[[int], bool]) -> Solution:
 class Session(Protocol):
     """One solver holding one :class:`Encoding` (a backend builds it for a bound ``N``).
 
-    After a solve that found a model, ``value(var)`` is the truth value of a variable in it.
+    Constraints the encoding adds after a solve take part in the next one. After a solve that found
+    a model, ``value(var)`` is the truth value of a variable in it.
     """
 
     encoding: Encoding
     value: Callable[[int], bool] | None
 
-    def optimize(self, seconds: float) -> tuple[str, Solution | None]:
-        """Minimise ``cost * M + length``: ("optimal"|"feasible"|"infeasible"|"unknown", best)."""
-
-    def satisfy(self, seconds: float) -> tuple[str, Solution | None]:
-        """Any model of the constraints added so far: ("sat"|"infeasible"|"unknown", model)."""
+    def minimize(self, terms: Sequence[tuple[int, int]], seconds: float) -> tuple[str, Solution | None]:
+        """Minimise ``sum(c * lit)``: ("optimal"|"feasible"|"infeasible"|"unknown", best model)."""
 
 
 SessionFactory = Callable[[TraceProblem, Analysis, int, bool], Session]
@@ -940,8 +942,9 @@ class Driver:
         N = analysis.initial_bound()
         while True:
             session = self.factory(self.p, analysis, N, False)
-            status, best = session.optimize(self.remaining())
+            status, best = session.minimize(session.encoding.objective(), self.remaining())
             self.calls += 1
+            _debug(f"{self.name}: N={N} {status} cost={best and best.cost} length={best and best.length}")
             if status == "unknown":
                 return self.result(Status.timeout, None, N, "time limit reached before any trace was found")
             if status == "feasible":
@@ -959,13 +962,16 @@ class Driver:
         enc = session.encoding
         enc.fix_cost_and_length(best.cost, best.length)
         enc.add_lex_phase(best.length)
-        while True:
-            enc.add_lex_less(best.indices)
-            status, better = session.satisfy(self.remaining())
+        for t0, t1 in enc.lex_chunks(best.length):
+            status, better = session.minimize(enc.lex_terms(t0, t1), self.remaining())
             self.calls += 1
-            if status != "sat" or better is None:
-                break
+            _debug(f"{self.name}: lex [{t0},{t1}) {status} {better and better.trace}")
+            if status not in ("optimal", "feasible") or better is None:
+                break  # out of time: the cost is still proved minimal
             best = better
+            if status != "optimal":
+                break
+            enc.fix_trace(t0, best.indices[t0:t1])
         return self.result(Status.optimal, best, N)
 
     def remaining(self) -> float:
@@ -976,7 +982,7 @@ class Driver:
         p = self.p
         try:
             session = self.factory(p, analysis, analysis.structural_bound, True)
-            status, _ = session.optimize(self.remaining())
+            status, _ = session.minimize(session.encoding.objective(), self.remaining())
             self.calls += 1
             values = session.value if status in ("optimal", "feasible") else None
         except SynthesisError:  # pragma: no cover - explanation is best effort
@@ -1018,6 +1024,14 @@ class Driver:
             status=status, trace=best.trace, cost=report.cost, created=report.created, stats=stats,
             reason=None if status is Status.optimal else reason,
         )
+
+
+def _debug(text: str) -> None:
+    import os
+    import sys
+
+    if os.environ.get("TABULA_DEBUG_BOUNDED"):
+        print(text, file=sys.stderr)
 
 
 class BoundedBackend:

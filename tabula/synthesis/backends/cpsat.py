@@ -93,30 +93,22 @@ class CpSatSession:
             self.value = None
         return status
 
-    def optimize(self, seconds: float) -> tuple[str, Solution | None]:
-        offset, terms = normalize(self.encoding.objective())
-        model = self.sink.model
-        model.minimize(cp_model.LinearExpr.weighted_sum([self.sink.vars[x] for _, x in terms], [c for c, _ in terms])
-                       + offset)
+    def _objective(self, terms) -> None:
+        offset, norm = normalize(terms)
+        expr = cp_model.LinearExpr.weighted_sum([self.sink.vars[x] for _, x in norm], [c for c, _ in norm])
+        self.sink.model.minimize(expr + offset)
+
+    def minimize(self, terms, seconds: float) -> tuple[str, Solution | None]:
+        self._objective(terms)
         status = self._solve(seconds)
         name = {cp_model.OPTIMAL: "optimal", cp_model.FEASIBLE: "feasible", cp_model.INFEASIBLE: "infeasible"}
         found = name.get(status, "unknown")
         return found, decode(self.encoding, self.value) if self.value else None
 
-    def satisfy(self, seconds: float) -> tuple[str, Solution | None]:
-        self.sink.model.clear_objective()
-        status = self._solve(seconds)
-        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-            return "sat", decode(self.encoding, self.value)
-        return ("infeasible" if status == cp_model.INFEASIBLE else "unknown"), None
-
     def model_text(self) -> str:
-        """The CP-SAT model in protobuf text format (the objective included)."""
-        offset, terms = normalize(self.encoding.objective())
-        model = self.sink.model
-        model.minimize(cp_model.LinearExpr.weighted_sum([self.sink.vars[x] for _, x in terms], [c for c, _ in terms])
-                       + offset)
-        return str(model.proto)
+        """The CP-SAT model with its objective ``cost * M + length``, in protobuf text format."""
+        self._objective(self.encoding.objective())
+        return str(self.sink.model.proto)
 
 
 class CpSatBackend(BoundedBackend):

@@ -1,127 +1,80 @@
 """Z3 backend: the bounded encoding of :mod:`.bounded` solved by Z3.
 
-The pseudo-Boolean model maps onto Z3's own pseudo-Boolean constraints (``PbEq`` for one-hot
-rows and linear equalities, ``AtMost`` for distinct first visits, ``PbLe``/``PbGe`` for bounds)
-and clauses, and is solved by ``z3.Optimize``: the objective ``cost * M + length`` is one
-``minimize`` (Z3 proves its optimum; one call instead of an iterative bound, because the MaxSAT
-and arithmetic optimisation engines of Z3 prove lower bounds without our help). The tie-breaking
-phase then asks a plain ``z3.Solver`` over the same assertions for a lexicographically smaller
-trace until it answers ``unsat``.
+The pseudo-Boolean model is handed to Z3 as SMT-LIB 2 text in Z3's dialect (:mod:`.smtlib`:
+clauses, ``(_ pbeq ...)`` one-hot rows and linear equalities, ``(_ at-most 1 ...)`` for distinct
+first visits) and parsed by Z3 itself, which is an order of magnitude faster than building the
+same terms through the Python API. Each objective is one ``z3.Optimize`` call on weighted soft
+constraints (a term ``c * x`` is the soft clause ``not x`` of weight ``c``): Z3's MaxSAT engine
+proves the optimum itself, which is why this backend does not iterate a bound on the cost.
 
-Deterministic: Z3's seeds are fixed (``random_seed = 0``), and the answer is the unique
-lexicographically smallest optimal trace anyway.
+Variables are read back through the pool: every variable's symbol is derived from its key when it
+is declared, and the model's values are looked up by that symbol (never parsed back into a key).
+
+Deterministic: ``random_seed = 0``, and the answer is the unique lexicographically smallest
+optimal trace anyway.
 """
 
 from __future__ import annotations
 
-from typing import Sequence
-
 import z3  # at module top: a missing package fails the import (registry)
 
-from tabula.synthesis.backends.bounded import (
-    Analysis, BaseSink, BoundedBackend, Encoding, Formula, Solution, decode, normalize,
-)
+from tabula.synthesis.backends.bounded import Analysis, BoundedBackend, Encoding, Formula, Solution, decode, normalize
+from tabula.synthesis.backends.smtlib import SmtLibSink
 from tabula.synthesis.problem import TraceProblem
 
-__all__ = ["Z3Backend", "Z3Sink", "Z3Session"]
-
-
-class Z3Sink(BaseSink):
-    """Collects the pseudo-Boolean model as Z3 expressions."""
-
-    def __init__(self, ctx: z3.Context | None = None) -> None:
-        self.ctx = ctx or z3.Context()
-        self.vars: list = [None]
-        self.assertions: list = []
-
-    def new_var(self, var: int, name: str) -> None:
-        assert var == len(self.vars)
-        self.vars.append(z3.Bool(f"{name}#{var}", self.ctx))
-
-    def lit(self, lit: int):
-        v = self.vars[abs(lit)]
-        return v if lit > 0 else z3.Not(v)
-
-    def clause(self, lits: Sequence[int]) -> None:
-        if len(lits) == 1:
-            self.assertions.append(self.lit(lits[0]))
-        else:
-            self.assertions.append(z3.Or([self.lit(x) for x in lits]))
-
-    def exactly_one(self, lits: Sequence[int]) -> None:
-        self.assertions.append(z3.PbEq([(self.lit(x), 1) for x in lits], 1))
-
-    def at_most_one(self, lits: Sequence[int]) -> None:
-        self.assertions.append(z3.AtMost(*[self.lit(x) for x in lits], 1))
-
-    def linear(self, terms, lo, hi) -> None:
-        pairs = [(self.vars[x], c) for c, x in terms]
-        if lo is not None and lo == hi:
-            self.assertions.append(z3.PbEq(pairs, lo))
-            return
-        if lo is not None:
-            self.assertions.append(z3.PbGe(pairs, lo))
-        if hi is not None:
-            self.assertions.append(z3.PbLe(pairs, hi))
-
-    def sum(self, terms: Sequence[tuple[int, int]]):
-        offset, norm = normalize(terms)
-        parts = [z3.If(self.vars[x], z3.IntVal(c, self.ctx), z3.IntVal(0, self.ctx)) for c, x in norm]
-        return z3.Sum(parts + [z3.IntVal(offset, self.ctx)]) if parts else z3.IntVal(offset, self.ctx)
+__all__ = ["Z3Backend", "Z3Session"]
 
 
 class Z3Session:
-    """One Z3 model of one problem at one bound."""
+    """One Z3 model of one problem at one bound (kept as SMT-LIB text; each solve parses it)."""
 
-    def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *, seed: int) -> None:
-        self.sink = Z3Sink()
+    def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
+                 seed: int, engine: str) -> None:
+        self.sink = SmtLibSink(dialect="z3")
         self.formula = Formula(self.sink, problem)
         self.encoding = Encoding(problem, analysis, N, self.formula, relaxed=relaxed)
         self.seed = seed
+        self.engine = engine
         self.value = None
-        self.solver: z3.Solver | None = None
-        self.added = 0
 
-    def _read(self, model) -> None:
-        vars_ = self.sink.vars
-        self.value = lambda var: z3.is_true(model.eval(vars_[var], model_completion=True))
+    def soft(self, terms) -> str:
+        """``minimize sum(c * x)`` as weighted soft clauses (the constant part dropped)."""
+        _, norm = normalize(terms)
+        names = self.sink.names
+        out = []
+        for c, x in norm:
+            if c > 0:
+                out.append(f"(assert-soft (not {names[x]}) :weight {c})")
+            else:
+                out.append(f"(assert-soft {names[x]} :weight {-c})")
+        return "\n".join(out)
 
-    def optimize(self, seconds: float) -> tuple[str, Solution | None]:
-        opt = z3.Optimize(ctx=self.sink.ctx)
+    def minimize(self, terms, seconds: float) -> tuple[str, Solution | None]:
+        opt = z3.Optimize()
         opt.set("timeout", max(1, int(seconds * 1000)))
         opt.set("random_seed", self.seed)
-        opt.add(self.sink.assertions)
-        opt.minimize(self.sink.sum(self.encoding.objective()))
+        if self.engine:
+            opt.set("maxsat_engine", self.engine)
+        opt.from_string(self.sink.text() + self.soft(terms))
         answer = opt.check()
-        if answer == z3.sat:
-            self._read(opt.model())
-            return "optimal", decode(self.encoding, self.value)
         if answer == z3.unsat:
             self.value = None
             return "infeasible", None
+        model = None
         try:
             model = opt.model()
         except z3.Z3Exception:
             model = None
-        if model is not None and len(model) > 0:
-            self._read(model)
-            return "feasible", decode(self.encoding, self.value)
-        self.value = None
-        return "unknown", None
+        if model is None or (answer != z3.sat and len(model) == 0):
+            self.value = None
+            return "unknown", None
+        self._read(model)
+        return ("optimal" if answer == z3.sat else "feasible"), decode(self.encoding, self.value)
 
-    def satisfy(self, seconds: float) -> tuple[str, Solution | None]:
-        if self.solver is None:
-            self.solver = z3.Solver(ctx=self.sink.ctx)
-            self.solver.set("random_seed", self.seed)
-        self.solver.set("timeout", max(1, int(seconds * 1000)))
-        self.solver.add(self.sink.assertions[self.added:])
-        self.added = len(self.sink.assertions)
-        answer = self.solver.check()
-        if answer == z3.sat:
-            self._read(self.solver.model())
-            return "sat", decode(self.encoding, self.value)
-        self.value = None
-        return ("infeasible" if answer == z3.unsat else "unknown"), None
+    def _read(self, model) -> None:
+        truth = {d.name(): z3.is_true(model[d]) for d in model.decls()}
+        names = self.sink.symbols
+        self.value = lambda var: truth.get(names[var], False)
 
 
 class Z3Backend(BoundedBackend):
@@ -129,9 +82,10 @@ class Z3Backend(BoundedBackend):
 
     name = "z3"
 
-    def __init__(self, *, time_limit: float = 60.0, seed: int = 0) -> None:
+    def __init__(self, *, time_limit: float = 60.0, seed: int = 0, engine: str = "wmax") -> None:
         super().__init__(time_limit=time_limit)
         self.seed = seed
+        self.engine = engine
 
     def session(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool) -> Z3Session:
-        return Z3Session(problem, analysis, N, relaxed, seed=self.seed)
+        return Z3Session(problem, analysis, N, relaxed, seed=self.seed, engine=self.engine)
