@@ -119,7 +119,14 @@ def test_example_loads(path: Path):
 
 
 def _sketches(case: Case) -> list[list[str]]:
-    return [list(r.sketch.regions) for r in case.recordings]
+    """Each recording's region sequence (a polyline sketch through the map geometry)."""
+    from tabula.model import PolylineSketch
+    from tabula.sketch.geometry import polyline_regions
+
+    return [
+        list(polyline_regions(r.sketch.points, case.world) if isinstance(r.sketch, PolylineSketch) else r.sketch.regions)
+        for r in case.recordings
+    ]
 
 
 def test_spill_example():

@@ -33,7 +33,7 @@ from tabula.model.domain import Domain, Frozen
 from tabula.model.load import NATIVE_FORMAT
 from tabula.model.world import Point, Region, WorldObject
 
-__all__ = ["JSON_SCHEMA_DIALECT", "SCHEMA_FILES", "domain_schema", "case_schema", "render", "main"]
+__all__ = ["JSON_SCHEMA_DIALECT", "SCHEMA_FILES", "domain_schema", "case_schema", "program_schema", "render", "main"]
 
 JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
 
@@ -147,7 +147,21 @@ def domain_schema() -> dict[str, Any]:
 
 # ------------------------------------------------------------ files
 
-SCHEMA_FILES = {"domains/domain.schema.json": domain_schema, "docs/case.schema.json": case_schema}
+def program_schema() -> dict[str, Any]:
+    """JSON Schema of a program file (``tabula synthesize --format json``)."""
+    from tabula.model.program import Program
+
+    schema = Program.model_json_schema()
+    schema["properties"] = {"format": {"const": "tabula-program/1"}, **schema["properties"]}
+    schema["required"] = ["format", *schema.get("required", [])]
+    return {"$schema": JSON_SCHEMA_DIALECT, "$id": "https://tabula.invalid/program.schema.json", **schema}
+
+
+SCHEMA_FILES = {
+    "domains/domain.schema.json": domain_schema,
+    "docs/case.schema.json": case_schema,
+    "docs/program.schema.json": program_schema,
+}
 """Committed schema files (relative to the source tree) and the functions that generate them."""
 
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from itertools import combinations
 from typing import TYPE_CHECKING, Literal
 
-from tabula.model import ActionCall, CommandHint, Hole, Speech
+from tabula.model import ActionCall, CommandHint, Speech
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status, SynthesisResult
 
@@ -65,10 +65,14 @@ class Requirement:
         return f"using {self.text!r} (named in the utterance)"
 
 
-def _solve(problem: TraceProblem, time_limit: float) -> SynthesisResult:
+GUESS_NODE_LIMIT = 2000
+"""Search nodes allowed per re-solve when looking for equally cheap hole fillings (beyond: undecided)."""
+
+
+def _solve(problem: TraceProblem, time_limit: float, node_limit: int = 2_000_000) -> SynthesisResult:
     from tabula.synthesis.backends.astar import AStarBackend
 
-    return AStarBackend().solve(problem, time_limit=time_limit)
+    return AStarBackend(node_limit=node_limit).solve(problem, time_limit=time_limit)
 
 
 # ---------------------------------------------------------------- guesses
@@ -92,12 +96,45 @@ def _describe_call(call: ActionCall) -> str:
     return call.describe()
 
 
-def guesses(outcome: "Outcome", time_limit: float = 10.0) -> list[FeedbackWarning]:
-    """Holes of ``outcome`` filled by a choice among equally cheap candidates."""
+def _swapped(problem: TraceProblem, result: SynthesisResult, chosen: str, candidate: str) -> bool:
+    """Whether the optimal trace with ``chosen`` replaced by ``candidate`` everywhere is admissible and as cheap
+    (a certain "equally cheap", found without searching)."""
+    from tabula.model import GroundAction
+    from tabula.synthesis.checker import check
+
+    trace = result.trace
+    actions = tuple(GroundAction(action=a.action, args=tuple(candidate if x == chosen else x for x in a.args))
+                    for a in trace.actions)  # type: ignore[union-attr]
+    if any(a not in problem.by_action for a in actions):
+        return False
+    report = check(problem, trace.model_copy(update={"actions": actions}))  # type: ignore[union-attr]
+    return report.admissible and report.cost.total == result.cost.total  # type: ignore[union-attr]
+
+
+def _surely_dearer(problem: TraceProblem, call: ActionCall, candidate: str, cost: int) -> bool:
+    """A sound shortcut: pinning a move hint to a place that neither the world nor the sketch has forces
+    creating it and one more first visit; every first visit costs at least min(new action, empty waypoint)."""
+    if call.action != problem.domain.move_action or not problem.move_creates(candidate) or candidate in problem.rejoin:
+        return False
+    names = list(dict.fromkeys(problem.waypoints))
+    nested = any(problem.world.is_inside(a, b) for a in names for b in names if a in problem.world)
+    visits = (min(1, len(names)) if nested else len(names)) - (1 if problem.rejoin else 0)
+    p = problem.penalties
+    return problem.creation_cost(candidate) + min(p.new_action, p.empty_waypoint) * (1 + max(0, visits)) > cost
+
+
+def guesses(outcome: "Outcome", time_limit: float = 10.0, node_limit: int = GUESS_NODE_LIMIT) -> list[FeedbackWarning]:
+    """Holes of ``outcome`` filled by a choice among equally cheap candidates.
+
+    Pinning a hole only removes traces, so a pinned problem costs at least the original; a candidate is
+    equally cheap when its pinned problem's optimum equals the original cost. Candidates whose re-solve
+    hits ``node_limit`` are counted as undecided (named in the details, not among the equally cheap).
+    """
     problem, result = outcome.problem, outcome.result
     if not result.ok or result.cost is None:
         return []
     domain = problem.domain
+    cost = result.cost.total
     out = []
     for j, position in enumerate(_hint_actions(problem, result)):
         if position is None:
@@ -112,22 +149,29 @@ def guesses(outcome: "Outcome", time_limit: float = 10.0) -> list[FeedbackWarnin
             if isinstance(chosen, Speech):
                 continue
             category = alt.args[hole].category  # type: ignore[union-attr]
-            equal = []
+            equal, undecided = [], []
             for candidate in domain.entities_of(category):
-                if candidate == chosen:
+                if candidate == chosen or _surely_dearer(problem, alt, candidate, cost):
                     continue
                 pinned = alt.model_copy(update={"args": alt.args[:hole] + (candidate,) + alt.args[hole + 1:]})
                 hints = problem.hints[:j] + (CommandHint(alternatives=(pinned,)),) + problem.hints[j + 1:]
-                other = _solve(dataclasses.replace(problem, hints=hints), time_limit)
-                if other.status is Status.optimal and other.cost is not None and other.cost.total == result.cost.total:
+                pinned_problem = dataclasses.replace(problem, hints=hints)
+                if _swapped(pinned_problem, result, chosen, candidate):
                     equal.append(candidate)
+                    continue
+                other = _solve(pinned_problem, time_limit, node_limit)
+                if other.status is Status.optimal and other.cost is not None and other.cost.total == cost:
+                    equal.append(candidate)
+                elif other.status is Status.timeout and (other.cost is None or other.cost.total <= cost):
+                    undecided.append(candidate)
             if equal:
                 names = [chosen, *equal]
                 param = domain.action(alt.action).params[hole].name
+                more = f" ({len(undecided)} more not decided within the search limit)" if undecided else ""
                 out.append(FeedbackWarning(
                     "guess", outcome.index,
                     f"recording {outcome.index}: command {j + 1} {_describe_call(alt)}: the {param} was guessed: "
-                    f"{chosen} was chosen among equally cheap {', '.join(names)} (cost {result.cost.total}); "
+                    f"{chosen} was chosen among equally cheap {', '.join(names)} (cost {cost}){more}; "
                     f"name the one you mean",
                     tuple(names),
                 ))
