@@ -55,7 +55,7 @@ def test_no_admissible_trace_exits_1_with_the_reason(capsys, write_case):
     }
     code, out, err = run(capsys, "synthesize", write_case(case))
     assert code == 1 and out == ""
-    assert err.splitlines() == [
+    assert err.splitlines()[-1:] == [
         "tabula synthesize: recording 0 has no admissible trace: core command 1 (tell(Cinderella)) can never run: "
         "no reachable state has currLocation = 'person'"
     ]

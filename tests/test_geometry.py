@@ -315,7 +315,9 @@ def test_sequences_are_regions_the_line_really_enters(points):
     except SketchError as exc:
         assert "enters no region" in exc.message
         line = LineString(points) if len(set(points)) > 1 else Point(points[0])
-        assert all(line.intersection(Polygon(r.polygon)).length < MIN_VISIT_LENGTH for r in ROW.regions)
+        for r in ROW.regions:  # only the interior counts: running along an edge is not being inside
+            inside = line.intersection(Polygon(r.polygon)).difference(Polygon(r.polygon).boundary)
+            assert inside.length < MIN_VISIT_LENGTH
         return
     polygons = {r.name: Polygon(r.polygon) for r in ROW.regions}
     assert seq
@@ -327,3 +329,46 @@ def test_sequences_are_regions_the_line_really_enters(points):
     first = next((n for n, p in polygons.items() if p.covers(Point(points[0]))), None)
     if first is not None:
         assert seq[0] == first, "a sketch starting in a region starts there"
+
+
+# ---------------------------------------------------------------- through a session
+
+
+def _polyline_case(points, extra=()):
+    from tabula.model import Case, Recording
+    from tabula.model.case import PolylineSketch
+    from tabula.model.load import load_domain
+
+    world = World(regions=(
+        Region(name="home base", polygon=square(0, 0)),
+        Region(name="garage", polygon=square(3, 0), objects=()),
+        Region(name="kitchen", polygon=square(6, 0)),
+        *extra,
+    ))
+    return Case(domain=load_domain("home"), world=world,
+                recordings=(Recording(utterance="say hello", sketch=PolylineSketch(points=tuple(points))),))
+
+
+def test_session_synthesizes_polyline_sketches():
+    from reference_hints import REFERENCE_HINTS
+
+    from tabula.session import Session
+
+    case = _polyline_case([(1, 1), (4, 1), (7, 1), (4, 1.5)])
+    session = Session.from_case(case, hints=lambda u, d, w: REFERENCE_HINTS[u])
+    (outcome,) = session.outcomes
+    assert outcome.waypoints.start == "home base"
+    assert outcome.waypoints.drawn == ("garage", "kitchen", "garage")
+    assert outcome.waypoints.points == ("garage", "kitchen", "garage", "kitchen"), "the revisit is a loop"
+    assert outcome.ok
+
+
+def test_session_reports_a_sketch_through_an_avoid_region_by_point():
+    from reference_hints import REFERENCE_HINTS
+
+    from tabula.session import Session
+
+    case = _polyline_case([(1, 1), (2.5, 1), (7, 1)], extra=(SPILL,))
+    with pytest.raises(SketchError) as err:
+        Session.from_case(case, hints=lambda u, d, w: REFERENCE_HINTS[u])
+    assert err.value.field == "recordings[0].sketch.polyline[1]" and "'spill'" in err.value.message

@@ -8,7 +8,7 @@ import zlib
 from pathlib import Path
 
 import pytest
-from conftest import REFERENCE, REPO
+from conftest import REPO
 from shapely.geometry import box
 
 from tabula.model.case import MapRef
@@ -191,7 +191,7 @@ def test_the_shipped_maps_load(name, size, bounds):
 
 @pytest.mark.parametrize("name", ["store.pgm", "store.yaml", "map_small.pgm", "map_small.yaml"])
 def test_shipped_maps_are_the_reference_maps(name):
-    reference = REFERENCE / "maps" / name
+    reference = REPO.parent / "shared" / "reference" / "maps" / name  # the maps are not copied into tests/reference
     if not reference.is_file():
         pytest.skip("reference maps not found")
     assert (REPO / "examples" / "maps" / name).read_bytes() == reference.read_bytes()

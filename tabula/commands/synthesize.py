@@ -1,7 +1,9 @@
 """Synthesize the program of a case: every recording's cheapest admissible trace, folded into an automaton.
 
 Exit status 0 with the program, 1 when a recording has no admissible trace (the reason is
-printed), 2 for bad input.
+printed), 2 for bad input. Feedback goes to stderr as ``tabula synthesize: warning: ...`` lines: holes
+filled by a guess among equally cheap candidates, objects the synthesis created, nondeterministic
+branches, and for an infeasible recording the smallest set of requirements that cannot hold together.
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", help="write the program to this file instead of stdout")
     parser.add_argument("--time-limit", type=float, default=None, help="seconds per recording")
     parser.add_argument("--stats", action="store_true", help="print cost and solver statistics to stderr")
+    parser.add_argument("--no-feedback", action="store_true",
+                        help="skip the feedback warnings (guessed holes, created objects, nondeterminism, conflicts)")
 
 
 def render(program, fmt: str) -> str:
@@ -44,6 +48,11 @@ def run(args: argparse.Namespace) -> int:
         if o.waypoints.tail:
             print(f"tabula synthesize: warning: recording {o.index}: the sketch goes on after its loop closes; "
                   f"{', '.join(o.waypoints.tail)} not synthesized (record them as a branch)", file=sys.stderr)
+    if not args.no_feedback:
+        from tabula.synthesis.feedback import feedback
+
+        for warning in feedback(session):
+            print(f"tabula synthesize: warning: {warning.message}", file=sys.stderr)
     failed = session.failed
     if failed is not None:
         print(f"tabula synthesize: recording {failed.index} has no admissible trace: "

@@ -57,7 +57,6 @@ __all__ = [
     "sketch_passes",
     "polyline_regions",
     "validate_case_geometry",
-    "anchor_point",
 ]
 
 MIN_VISIT_LENGTH = 0.3
@@ -160,15 +159,6 @@ def region_polygons(world: World, field: str = "world.regions", bounds=None) -> 
 def validate_world(world: World, bounds=None, field: str = "world.regions") -> None:
     """Check every region polygon (and, given map bounds, that it lies on the map)."""
     region_polygons(world, field, bounds)
-
-
-def anchor_point(polygon: Polygon) -> tuple[float, float]:
-    """Where to label a region: its centroid when that lies inside it, else a point surely inside."""
-    c = polygon.centroid
-    if polygon.contains(c):
-        return (c.x, c.y)
-    p = polygon.representative_point()
-    return (p.x, p.y)
 
 
 # ---------------------------------------------------------------- sketches

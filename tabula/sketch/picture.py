@@ -702,8 +702,8 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
 
     ``note`` is shown in red under the program (for example why no program could be assembled).
     """
-    from tabula.program.render import describe_action, describe_event
-    from tabula.sketch.geometry import anchor_point, region_polygons
+    from tabula.program.render import describe_action
+    from tabula.sketch.geometry import region_polygons
 
     world = session.world if session is not None else case.world
     polygons = region_polygons(case.world, bounds=occupancy)

@@ -10,7 +10,8 @@ runs with a broken precondition, so precondition safety is the LTL formula ``[] 
 SPIN as packaged by Debian is built without the next operator ``X``. A property using ``next`` is
 shifted instead: with *k* the deepest nesting of ``next``, the model keeps the values of each atom over
 the last *k* steps (``h_<atom>_<d>`` is the atom *d* steps ago), an atom under *j* ``next`` operators
-reads its value *k - j* steps ago, and the formula is evaluated from step *k* on: ``(!ready) U (ready && F')``.
+reads its value *k - j* steps ago, and the formula is evaluated from step *k* on: ``(!(t >= k)) U ((t >= k) && F')``, where ``t`` counts the
+steps taken (up to the deepest *k* of all claims of the model).
 """
 
 from __future__ import annotations
@@ -179,12 +180,11 @@ class _Exporter:
             for d in range(1, self.history[n] + 1):
                 lines.append(f"bool h{n}_{d} = 0;")
         if kmax:
-            lines.append("byte t = 0;")
-            lines.append(f"#define ready (t >= {kmax})")
+            lines.append("byte t = 0;  /* steps taken, counted up to the deepest next */")
         lines.extend(defines)
         lines += ["", "active proctype robot() {", "  do", *options, "  od", "}"]
         for name, body, k in claims:
-            formula = f"(!ready) U (ready && ({body}))" if k and name != SAFETY else body
+            formula = f"(!(t >= {k})) U ((t >= {k}) && ({body}))" if k and name != SAFETY else body
             lines.append(f"ltl {name} {{ {formula} }}")
         return PromelaModel("\n".join(lines) + "\n", tuple(name for name, _, _ in claims))
 

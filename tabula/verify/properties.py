@@ -252,8 +252,24 @@ class _Parser:
         args = None
         self.skip()
         if self.i < len(self.text) and self.text[self.i] == "(":
-            args = self.arguments()
+            args = self.event_argument() if name == "event" else self.arguments()
         return self.atom(name, args, start)
+
+    def event_argument(self) -> list[tuple[str, bool, int]]:
+        """The one argument of ``event(...)``: raw text up to the closing parenthesis (quotes allowed)."""
+        self.i += 1
+        at, quoted = self.i, False
+        while self.i < len(self.text) and (quoted or self.text[self.i] != ")"):
+            if self.text[self.i] == '"':
+                quoted = not quoted
+            self.i += 1
+        if self.i >= len(self.text):
+            self.error("expected ')' to close event(")
+        raw = self.text[at:self.i].strip()
+        self.i += 1
+        if not raw:
+            self.error("expected an event, e.g. event(approach)", at)
+        return [(raw, False, at)]
 
     def arguments(self) -> list[tuple[str, bool, int]]:
         """Raw arguments of an atom: (text, quoted, position)."""
@@ -497,6 +513,7 @@ class Counterexample:
     loop_start: int
     events: tuple[str, ...]  # the event script that makes :func:`simulate` follow it (one loop round more)
     sim_steps: int  # the step limit that shows the prefix and two rounds of the loop
+    configs: tuple[int, ...] = ()  # the configuration ids of the steps
 
     def unrolled(self, rounds: int = 2) -> list[PathStep]:
         loop = list(self.steps[self.loop_start:])
@@ -716,5 +733,5 @@ def check_property(configs: ConfigGraph, prop: Property, world: World | None = N
     loop = path[loop_start:]
     unrolled = path + loop
     events = configs.events_of(unrolled + [loop[0]])
-    cx = Counterexample(tuple(configs.describe_path(path)), loop_start, tuple(events), len(unrolled) - 1)
+    cx = Counterexample(tuple(configs.describe_path(path)), loop_start, tuple(events), len(unrolled) - 1, tuple(path))
     return PropertyResult(prop, False, cx, size)

@@ -13,11 +13,18 @@ and ``h_len`` are admissible lower bounds on the cost and on the number of actio
 cost, then fewest actions, then the lexicographically smallest trace (a prefix sorts before its
 extensions, so no prefix of a smaller trace can be left behind).
 
-Termination: first visits have distinct locations (a move back to one closes the lasso), so a
-trace has at most ``len(move_targets)`` first visits; within a visit, a configuration (robot state,
-progress, created objects) never repeats, so the tree is finite and an infeasible problem is
-proved infeasible. Cutting such a repeat drops actions that returned the visit to where it was
-and matched no hint; the trace without them is admissible, no dearer and shorter.
+Loops are decided up front: when a first visit starts, the search branches on whether the lasso
+will close there (the node's ``mark``). An unmarked prefix never moves back, so its future depends
+only on where it is — robot state, progress, created objects, current and visited locations — and
+prefixes with equal such keys are duplicates: the first popped has the smallest (cost, length,
+order), since equal keys have equal bounds, and the others are dropped. A marked prefix's future
+also depends on the cycle it would replay, which joins its key; what came before the mark does not.
+
+Termination: first visits have distinct locations, so a trace has at most ``len(move_targets)``
+first visits; unmarked keys are finitely many; within a visit of a marked prefix a configuration
+(robot state, progress, created objects) never repeats. So the search space is finite and an
+infeasible problem is proved infeasible. Cutting such a repeat drops actions that returned the
+visit to where it was; the trace without them is admissible, no dearer and shorter.
 """
 
 from __future__ import annotations
@@ -35,10 +42,15 @@ __all__ = ["AStarBackend", "heuristic"]
 
 @dataclass(frozen=True, slots=True)
 class Node:
-    """A trace prefix and everything its future depends on."""
+    """A trace prefix and everything its future depends on.
+
+    ``mark`` is the first visit the lasso will close at, chosen when that visit starts (None: the
+    trace never closes). Only a marked prefix may move back, and only to the marked visit.
+    """
 
     trace: tuple[int, ...]
     visits: tuple[tuple[str, int], ...]  # (location, position of its move in trace), first visits
+    visited: frozenset[str]
     state: State
     wi: int  # waypoints matched
     hk: int  # hints matched
@@ -46,7 +58,8 @@ class Node:
     created: frozenset[tuple[str, str]]
     g: int
     has_action: bool  # the current visit has a non-move action
-    seen: frozenset  # configurations of the current visit
+    mark: int | None = None
+    seen: frozenset = frozenset()  # marked prefixes: configurations the current visit has been in
     goal: bool = False
     loop_start: int | None = None
     rejoins: bool = False
@@ -55,8 +68,19 @@ class Node:
     def location(self) -> str | None:
         return self.visits[-1][0] if self.visits else None
 
-    def config(self) -> tuple:
-        return (self.state, self.wi, self.hk, self.det, self.created, self.has_action)
+    @property
+    def cycle(self) -> tuple[int, ...]:
+        """The actions a closure would replay (from the marked visit on)."""
+        return self.trace[self.visits[self.mark][1] :] if self.mark is not None else ()
+
+    def key(self) -> tuple:
+        """What the rest of the search from this node depends on: equal keys have equal futures.
+
+        An unmarked prefix's future depends on where it is, not how it got there; a marked one's
+        also on the cycle it would replay (what came before the mark is never replayed).
+        """
+        return (self.state, self.wi, self.hk, self.det, self.created, self.has_action, self.location,
+                self.visited, self.mark is not None, self.cycle)
 
 
 class _Search:
@@ -85,8 +109,24 @@ class _Search:
         self.remaining_waypoints = [
             tuple(targets[w] for w in dict.fromkeys(problem.waypoints[i:])) for i in range(self.m + 1)
         ]
+        self.distinct_remaining = [len(set(problem.waypoints[i:])) for i in range(self.m + 1)]
         self.nested = any(problem.world.is_inside(a, b) for a in names for b in names if a in problem.world)
         self.required = [self._common_preconditions(m) for m in problem.hint_matches]
+        achievers: dict[tuple[int, object], set[int]] = {}
+        for g in problem.candidates:
+            for fact in g.post:
+                achievers.setdefault(fact, set()).add(g.index)
+        self.support = [
+            tuple(
+                (var, value, frozenset(achievers[(var, value)]))
+                for var, value in sorted(req, key=repr)
+                if achievers.get((var, value)) and all(not problem.candidates[i].is_move for i in achievers[(var, value)])
+            )
+            for req in self.required
+        ]
+        self.hinted_from = [
+            frozenset().union(*problem.hint_matches[j:]) for j in range(len(problem.hints) + 1)
+        ]
         self.needs_object = [self._common_missing_objects(m) for m in problem.hint_matches]
         self.free_hint = [any(problem.candidates[i].is_move for i in m) for m in problem.hint_matches]
 
@@ -121,8 +161,8 @@ class _Search:
 
     def root(self) -> Node:
         return Node(
-            trace=(), visits=(), state=self.p.initial_state, wi=0, hk=0, det=0,
-            created=frozenset(), g=0, has_action=False, seen=frozenset(),
+            trace=(), visits=(), visited=frozenset(), state=self.p.initial_state, wi=0, hk=0, det=0,
+            created=frozenset(), g=0, has_action=False,
         )
 
     def expand(self, node: Node):
@@ -135,26 +175,34 @@ class _Search:
                     yield from self.with_goal(child)
         if done:
             return
-        visited = {loc for loc, _ in node.visits}
         for g in self.p.moves:
             if not self.p.enabled(g, node.state):
                 continue
             target = g.action.args[0]
-            if target in visited:
-                goal = self.close_lasso(node, g)
-                if goal is not None:
-                    yield goal
+            if target in node.visited:
+                if node.mark is not None and target == node.visits[node.mark][0]:
+                    goal = self.close_lasso(node, g)
+                    if goal is not None:
+                        yield goal
                 continue
-            if target in self.p.rejoin:
+            if target in self.p.rejoin and node.mark is None:
                 goal = self.rejoin(node, g)
                 if goal is not None:
                     yield goal
-            yield from self.with_goal(self.move(node, g))
+            child = self.move(node, g)
+            yield from self.with_goal(child)
+            if node.mark is None:
+                config = (child.state, child.wi, child.hk, child.det, child.created)
+                yield Node(**{**_fields(child), "mark": len(child.visits) - 1, "seen": frozenset({config})})
 
     def with_goal(self, child: Node):
-        """The child, and its goal version if it meets rules 1-3 (a goal ends the trace here)."""
+        """The child, and its goal version if it meets rules 1-3 (a goal ends the trace here).
+
+        A marked prefix only ends by closing its lasso: ending otherwise is the unmarked prefix's goal."""
         if not self.met(child.wi, child.hk, child.det):
             yield child
+            return
+        if child.mark is not None:
             return
         final = child.g + (0 if child.has_action else self.ew)
         yield Node(**{**_fields(child), "g": final, "goal": True})
@@ -177,12 +225,15 @@ class _Search:
         cost = self.na + sum(p.creation_cost(name) for name, _ in new)
         state = p.apply(g, node.state)
         created = node.created | frozenset(new) if new else node.created
-        config = (state, wi, hk, det, created, True)
-        if config in node.seen:
-            return None
+        seen = node.seen
+        if node.mark is not None:
+            config = (state, wi, hk, det, created)
+            if config in seen:
+                return None  # the visit came back to where it was: those actions can go
+            seen = seen | {config}
         return Node(
-            trace=node.trace + (g.index,), visits=node.visits, state=state, wi=wi, hk=hk, det=det,
-            created=created, g=node.g + cost, has_action=True, seen=node.seen | {config},
+            trace=node.trace + (g.index,), visits=node.visits, visited=node.visited, state=state, wi=wi, hk=hk,
+            det=det, created=created, g=node.g + cost, has_action=True, mark=node.mark, seen=seen,
         )
 
     def may_match_later(self, g: Grounded, hk: int) -> bool:
@@ -202,10 +253,11 @@ class _Search:
             created = created | {(target, node.location or p.start)}
         wi, hk, det = self.progress(g, node.wi, node.hk, node.det)
         state = p.apply(g, node.state)
-        config = (state, wi, hk, det, created, False)
+        seen = frozenset({(state, wi, hk, det, created)}) if node.mark is not None else frozenset()
         return Node(
-            trace=node.trace + (g.index,), visits=node.visits + ((target, len(node.trace)),), state=state,
-            wi=wi, hk=hk, det=det, created=created, g=node.g + cost, has_action=False, seen=frozenset({config}),
+            trace=node.trace + (g.index,), visits=node.visits + ((target, len(node.trace)),),
+            visited=node.visited | {target}, state=state, wi=wi, hk=hk, det=det, created=created,
+            g=node.g + cost, has_action=False, mark=node.mark, seen=seen,
         )
 
     def rejoin(self, node: Node, g: Grounded) -> Node | None:
@@ -213,16 +265,16 @@ class _Search:
         if not self.met(wi, hk, det):
             return None
         return Node(
-            trace=node.trace + (g.index,), visits=node.visits, state=self.p.apply(g, node.state), wi=wi, hk=hk,
-            det=det, created=node.created, g=node.g + self.closing_cost(node), has_action=False, seen=frozenset(),
+            trace=node.trace + (g.index,), visits=node.visits, visited=node.visited, state=self.p.apply(g, node.state),
+            wi=wi, hk=hk, det=det, created=node.created, g=node.g + self.closing_cost(node), has_action=False,
             goal=True, rejoins=True,
         )
 
     def close_lasso(self, node: Node, g: Grounded) -> Node | None:
         """Move back to a visited location and replay the cycle until rules 1-3 hold (or never)."""
         p = self.p
-        k = next(i for i, (loc, _) in enumerate(node.visits) if loc == g.action.args[0])
-        cycle = node.trace[node.visits[k][1] :]
+        k = node.mark
+        cycle = node.cycle
         if not self.replay_can_finish(node, k, cycle):
             return None
         state, wi, hk, det = node.state, node.wi, node.hk, node.det
@@ -239,9 +291,9 @@ class _Search:
                 visit_ends = pos + 1 == len(cycle) or p.candidates[cycle[pos + 1]].is_move
                 if visit_ends and self.met(wi, hk, det):
                     return Node(
-                        trace=node.trace + tuple(replayed), visits=node.visits, state=state, wi=wi, hk=hk,
-                        det=det, created=node.created, g=node.g + self.closing_cost(node), has_action=False,
-                        seen=frozenset(), goal=True, loop_start=k,
+                        trace=node.trace + tuple(replayed), visits=node.visits, visited=node.visited, state=state,
+                        wi=wi, hk=hk, det=det, created=node.created, g=node.g + self.closing_cost(node),
+                        has_action=False, goal=True, loop_start=k,
                     )
         return None
 
@@ -265,7 +317,7 @@ class _Search:
         if node.goal:
             return 0
         new_visits = self.unreached_waypoints(node)
-        if self.p.rejoin and new_visits:
+        if self.p.rejoin and new_visits and node.mark is None:
             new_visits -= 1
         if node.visits and not node.has_action:
             new_visits += 1
@@ -278,15 +330,12 @@ class _Search:
     def support_lower_bound(self, node: Node) -> int:
         """1 when a remaining hint needs a precondition that only a non-move action outside every
         remaining hint can establish (putting needs a grab first), else 0."""
-        p = self.p
-        hinted = set().union(*p.hint_matches[node.hk :]) if node.hk < self.k else set()
+        hinted = self.hinted_from[node.hk]
+        state = node.state
         for j in range(node.hk, self.k):
-            for var, value in self.required[j]:
-                have = node.state[var]
-                if have is None or have == value:
-                    continue
-                makers = [g for g in p.candidates if (var, value) in g.post]
-                if makers and all(not g.is_move and g.index not in hinted for g in makers):
+            for var, value, makers in self.support[j]:
+                have = state[var]
+                if have is not None and have != value and makers.isdisjoint(hinted):
                     return 1
         return 0
 
@@ -299,9 +348,17 @@ class _Search:
         return self.p.penalties.creation * len(needed)
 
     def unreached_waypoints(self, node: Node) -> int:
-        """Distinct remaining waypoints no visited location matches: each needs a new first visit."""
-        visited = {loc for loc, _ in node.visits}
-        count = sum(1 for targets in self.remaining_waypoints[node.wi] if targets.isdisjoint(visited))
+        """Distinct remaining waypoints no location of the (possible) cycle matches: each needs a new visit.
+
+        A replay only repeats the cycle, which starts at the mark: for a marked prefix the cycle's
+        locations may match remaining waypoints again; an unmarked prefix may still mark a later visit,
+        so its cycle can only hold new visits and every distinct remaining waypoint needs one.
+        """
+        if node.mark is None:
+            count = self.distinct_remaining[node.wi]
+            return min(count, 1) if self.nested else count
+        cycle = {loc for loc, _ in node.visits[node.mark :]}
+        count = sum(1 for targets in self.remaining_waypoints[node.wi] if targets.isdisjoint(cycle))
         return min(count, 1) if self.nested else count
 
     def length_bound(self, node: Node) -> int:
@@ -315,7 +372,7 @@ class _Search:
 
     def unmatched_hint_lower_bound(self, node: Node) -> int:
         """Size of a set of remaining hints that no trace action matches and that share no candidate."""
-        present = set(node.trace)
+        present = set(node.cycle)  # only a replay reuses actions, and it replays the cycle
         chosen: list[int] = []
         for j in range(node.hk, self.k):
             if self.free_hint[j] or present & self.p.hint_matches[j]:
@@ -337,10 +394,15 @@ class _Search:
         best_goal: Node | None = None
         furthest = root
         expanded = 0
+        closed: set[tuple] = set()
         while frontier:
             _, _, _, _, node = heapq.heappop(frontier)
             if node.goal:
                 return self.result(Status.optimal, node, started, expanded)
+            key = node.key()
+            if key in closed:
+                continue  # an equal-future prefix with smaller (cost, length, order) came first
+            closed.add(key)
             expanded += 1
             if expanded > self.node_limit or (expanded % 512 == 0 and time.perf_counter() - started > self.time_limit):
                 status = Status.timeout

@@ -310,8 +310,10 @@ class Analysis:
         return best
 
     def initial_bound(self) -> int:
+        """A first bound: two positions per distinct waypoint (a move and an action), one per hint and
+        detached entity. Only a starting point: :class:`Driver` grows it until the proof closes."""
         p = self.problem
-        guess = 2 * max(1, len(set(p.waypoints))) + 2 * len(p.hints) + len(p.detached)
+        guess = 2 * max(1, len(set(p.waypoints))) + len(p.hints) + len(p.detached)
         return max(1, min(self.structural_bound, guess))
 
 
@@ -352,7 +354,7 @@ def analyse(problem: TraceProblem) -> Analysis:
     objects = tuple(dict.fromkeys(a for i in nonmoves for a in cands[i].physical_args))
     rejoin = tuple(t for t in p.rejoin if t in moves)
     k, j = len(p.hints), len(p.detached)
-    rounds = len(p.waypoints) + k
+    rounds = max(len(p.waypoints), k)
     lam = _signature_path(p, nonmoves, written)
     visits = len(moves)
     structural = max(1, 2 * visits + (k + j) + (k + j + visits) * lam)
@@ -461,6 +463,15 @@ class _Budget(Exception):
 class Encoding:
     """The model of one problem at first-visit bound ``N``, written into a :class:`Formula`.
 
+    Literals are *exact* (defined by an equivalence) where the model uses them both ways, and
+    *one-sided* where one direction is enough (Plaisted-Greenbaum polarity): an **upper** literal
+    only implies its definition (state, visit location, replay progress: they may be false when
+    their condition holds, never true when it does not); a **lower** literal is only implied by it
+    (cost and length literals: true whenever their condition holds, possibly more). Every model of
+    the encoding is then a real trace whose encoded cost and length are at least its real ones,
+    and the real trace with its exact values is a model, so the optima coincide (the encoded values
+    are exact at an optimum, and in the tie-breaking phase where cost and length are fixed at it).
+
     ``relaxed`` drops the requirement that rules 1-3 hold (used to explain infeasibility: the
     objective then maximises the requirements met).
     """
@@ -483,6 +494,47 @@ class Encoding:
     def act(self, i: int, g: int) -> int:
         return self.f.var(K("act", i, g))
 
+    def upper(self, key: Key, singles: Sequence[int], conj: Sequence[int] | None = None) -> int:
+        """A literal ``z`` with ``z -> OR(singles) or AND(conj)`` (an upper literal); ``conj=None``
+        means no conjunction."""
+        f = self.f
+        singles = [x for x in singles if x != FALSE]
+        if TRUE in singles:
+            return TRUE
+        if conj is not None:
+            conj = [x for x in conj if x != TRUE]
+            if FALSE in conj:
+                conj = None
+            elif not conj:
+                return TRUE
+        if not singles and conj is None:
+            return FALSE
+        if conj is None and len(singles) == 1:
+            return singles[0]
+        if not singles and len(conj) == 1:
+            return conj[0]
+        z = f.var(key)
+        if conj is None:
+            f.clause([-z] + singles)
+        else:
+            for c in conj:
+                f.clause([-z] + singles + [c])
+        return z
+
+    def lower(self, key: Key, conditions: Sequence[Sequence[int]]) -> int:
+        """A literal ``z`` with ``AND(c) -> z`` for each condition ``c`` (a lower literal)."""
+        f = self.f
+        live = [c for c in conditions if FALSE not in c]
+        if not live:
+            return FALSE
+        if any(all(x == TRUE for x in c) for c in live):
+            return TRUE
+        z = f.var(key)
+        for c in live:
+            f.clause([-x for x in c] + [z])
+        return z
+
+    # ---- the model
     def _build(self) -> None:
         f, p, a, N = self.f, self.p, self.a, self.N
         cands = p.candidates
@@ -511,17 +563,17 @@ class Encoding:
         for t in targets:
             f.at_most_one([self.act(i, a.moves[t]) for i in range(N)])
 
-        f.sink.comment("visit location At(i, x): the target of the last move at or before i")
+        loc = p.location_index
+        self.loc_reads = {val for g in C for v, val in cands[g].pre if v == loc}
+        objects = set(a.objects)
+        places = [t for t in targets if t in objects or t in self.loc_reads]
+        f.sink.comment("visit location At(i, x) (upper): the target of the last move at or before i")
         self.At: list[dict[str, int]] = []
         for i in range(N):
             row = {}
-            for t in targets:
+            for t in places:
                 mv = self.act(i, a.moves[t])
-                if i == 0:
-                    row[t] = mv
-                else:
-                    stay = f.AND(K("stay-at", i, t), [self.At[i - 1][t], -self.Mv[i]])
-                    row[t] = f.OR(K("at", i, t), [mv, stay])
+                row[t] = mv if i == 0 else self.upper(K("at", i, t), [mv], [self.At[i - 1][t], -self.Mv[i]])
             self.At.append(row)
 
         self._state()
@@ -530,13 +582,13 @@ class Encoding:
         self._closure()
 
     def _state(self) -> None:
-        """One-hot state of the variables that are written and read (by a precondition, or the
-        carried item by locality). The robot's location, written by moves only, is the visit
+        """State of the variables that are written and read (by a precondition, or the carried item
+        by locality), as upper literals. The robot's location, written by moves only, is the visit
         location itself: ``State(i, loc, x) = At(i - 1, x)``."""
         f, p, a, N = self.f, self.p, self.a, self.N
         cands = p.candidates
         init = p.initial_state
-        f.sink.comment("robot state (rule 4): State(i, v, value) before position i")
+        f.sink.comment("robot state (rule 4): State(i, v, value) before position i (upper)")
         read = {v for g in self.C for v, _ in cands[g].pre} | {p.carry_index}
         tracked = [v for v in a.written if v in read]
         self.St: list[dict[int, dict]] = [{v: {val: (TRUE if val == init[v] else FALSE) for val in a.domains[v]}
@@ -554,14 +606,13 @@ class Encoding:
                 writers = writers_of[v]
                 if v == loc and alias:
                     wt[v] = self.Mv[i]
-                    nxt[v] = {val: self.At[i].get(val, FALSE) for val in a.domains[v]}
+                    nxt[v] = {val: self.At[i].get(val, FALSE) for val in a.domains[v] if val in self.loc_reads}
                     continue
                 wt[v] = f.OR(K("writes", i, v), [self.act(i, g) for g in writers])
                 row = {}
                 for val in a.domains[v]:
                     setters = [self.act(i, g) for g in writers if (v, val) in cands[g].post]
-                    stay = f.AND(K("keeps", i, v, val), [self.St[i][v][val], -wt[v]])
-                    row[val] = f.OR(K("state", i + 1, v, val), setters + [stay])
+                    row[val] = self.upper(K("state", i + 1, v, val), setters, [self.St[i][v][val], -wt[v]])
                 nxt[v] = row
             self.St.append(nxt)
             self.Wt.append(wt)
@@ -577,7 +628,7 @@ class Encoding:
         return [row[x] for x in (val, None) if x in row]
 
     def _ladder(self, name: str, matches: Sequence[frozenset[int]]) -> tuple[list[list[int]], list[list[int]]]:
-        """Greedy in-order matching: ``ge[i][j]`` = at least j matched before position i."""
+        """Greedy in-order matching (exact): ``ge[i][j]`` = at least j matched before position i."""
         f, N = self.f, self.N
         n = len(matches)
         hit = [[f.OR(K(f"{name}-match", i, j), [self.act(i, g) for g in sorted(matches[j])]) for j in range(n)]
@@ -612,56 +663,44 @@ class Encoding:
             f.clause([-self.Mv[i], -self.Met[i]])
 
     def _cost(self) -> None:
-        """Cost literals are defined one way only (``condition -> literal``): they occur nowhere but
-        in the cost, which is minimised, or fixed at its minimum in the tie-breaking phase, so in
-        every model that matters each one is true exactly when its condition is."""
+        """Cost literals are lower literals: they occur nowhere but in the cost."""
         f, p, a, N = self.f, self.p, self.a, self.N
         cands = p.candidates
         pen = p.penalties
         f.sink.comment("cost: actions and empty visits of first visits")
         for i in range(N):
             self.cost_terms.append((pen.new_action, self.NM[i]))
-            if i == N - 1:
-                empty = self.Mv[i]
-            else:
-                empty = f.var(K("empty", i))
-                f.clause([-self.Mv[i], self.NM[i + 1], empty])
+            empty = self.Mv[i] if i == N - 1 else self.lower(K("empty", i), [[self.Mv[i], -self.NM[i + 1]]])
             self.cost_terms.append((pen.empty_waypoint, empty))
-        f.sink.comment("creations (rule 5): Created(object, place) once per trace")
+        f.sink.comment("creations (rule 5): an object used away from where it is, once per visit")
         carry = p.carry_index
-        sources: dict[tuple[str, str], list[list[int]]] = {}
+        made: dict[str, list[int]] = {}
         for o in a.objects:
             users = [g for g in a.nonmoves if o in cands[g].physical_args]
+            row = []
+            prev = FALSE
             for i in range(N):
                 if carry in self.St[i]:
                     carried = self.St[i][carry].get(o, FALSE)
                 else:
                     carried = TRUE if p.initial_state[carry] == o else FALSE
-                if carried == TRUE:
-                    continue
-                remote = f.var(K("nonlocal", i, o))
-                for g in users:
-                    f.clause([-self.act(i, g), carried, remote])
-                for t in self.targets:
-                    if t != o:
-                        sources.setdefault((o, t), []).append([remote, self.At[i][t]])
-        objects = set(a.objects)
+                here = self.At[i].get(o, FALSE)
+                remote = self.lower(K("remote", i, o), [[self.act(i, g), -carried, -here] for g in users])
+                cont = self.upper(K("made-before", i, o), [], [prev, -self.Mv[i]])
+                new = self.lower(K("creates", i, o), [[remote, -cont]])
+                self.cost_terms.append((p.creation_cost(o), new))
+                prev = self.upper(K("made", i, o), [remote, cont])
+                row.append(prev)
+            made[o] = row
         for t, g in a.moves.items():
             if not p.move_creates(t):
                 continue
-            if t not in objects:  # only this move creates it: charge the move itself
-                self.cost_terms.extend((p.creation_cost(t), self.act(i, g)) for i in range(N))
-                continue
-            sources.setdefault((t, p.start), []).append([self.act(0, g)])
-            for i in range(1, N):
-                for prev in self.targets:
-                    if prev != t:
-                        sources.setdefault((t, prev), []).append([self.act(i, g), self.At[i - 1][prev]])
-        for pair, conditions in sources.items():
-            lit = f.var(K("created", *pair))
-            for cond in conditions:
-                f.clause([-c for c in cond] + [lit])
-            self.cost_terms.append((p.creation_cost(pair[0]), lit))
+            for i in range(N):
+                if t in made and i > 0:  # the previous visit may have created it there already
+                    lit = self.lower(K("move-creates", i, t), [[self.act(i, g), -made[t][i - 1]]])
+                else:
+                    lit = self.act(i, g)
+                self.cost_terms.append((p.creation_cost(t), lit))
 
     def _closure(self) -> None:
         f, p, a, N = self.f, self.p, self.a, self.N
@@ -711,8 +750,7 @@ class Encoding:
             for v, val in cands[g].pre:
                 if v in self.St[N]:
                     f.clause([-rj] + self.holds(N, v, val))
-            for name, ge, matches, n in (("W", self.GW, a.waypoint_matches, self.m),
-                                         ("H", self.GH, a.hint_matches, self.k)):
+            for ge, matches, n in ((self.GW, a.waypoint_matches, self.m), (self.GH, a.hint_matches, self.k)):
                 if n:
                     last = ge[N][n - 1] if g in matches[n - 1] else FALSE
                     f.clause([-rj, ge[N][n], last])
@@ -722,31 +760,33 @@ class Encoding:
         self.length_terms.append((1, self.REJOIN))
 
     def _replay(self) -> None:
-        """Rounds 1..R of the forced replay, each re-reading first-visit positions c..n0-1."""
+        """Rounds 1..R of the forced replay, each re-reading first-visit positions c..n0-1.
+
+        Round progress is upper (a requirement counts as met only if it really is), the replayed
+        positions are lower (every position before the real end is replayed), so the lasso must
+        really finish and the encoded length is at least the real one."""
         f, p, a, N = self.f, self.p, self.a, self.N
         cands = p.candidates
         f.sink.comment("lasso replay (rule 6): progress of each round over the cycle positions")
         gw = self.GW[N]
         gh = self.GH[N]
-        self.RW, self.RH = [], []
         for r in range(1, a.rounds + 1):
             rw, rh = [gw], [gh]
             for i in range(N):
                 rw.append(self._round_step("RW", r, i, rw[-1], self.hitW[i], self.m))
                 rh.append(self._round_step("RH", r, i, rh[-1], self.hitH[i], self.k))
-            self.RW.append(rw)
-            self.RH.append(rh)
             gw, gh = rw[N], rh[N]
-            inc_row = []
+            row = []
             prev = FALSE
             for i in range(N):
-                met = f.AND(K("replay-met", r, i), [rw[i][self.m], rh[i][self.k]])
-                cont = f.AND(K("replay-cont", r, i), [prev, -self.Mv[i]])
-                live = f.OR(K("replay-live", r, i), [-met, cont])
-                prev = f.AND(K("replayed", r, i), [self.InC[i], live])
-                inc_row.append(prev)
-            self.Inc.append(inc_row)
-            self.length_terms.extend((1, lit) for lit in inc_row)
+                met = self.upper(K("replay-met", r, i), [], [rw[i][self.m], rh[i][self.k]])
+                inc = self.lower(K("replayed", r, i), [[self.InC[i], -met], [self.InC[i], prev, -self.Mv[i]]])
+                if inc not in (TRUE, FALSE):
+                    f.implies(inc, self.InC[i])
+                row.append(inc)
+                prev = inc
+            self.Inc.append(row)
+            self.length_terms.extend((1, lit) for lit in row)
         f.implies(self.LASSO, gw[self.m])
         f.implies(self.LASSO, gh[self.k])
         f.sink.comment("replay preconditions: a variable not yet written in the cycle has its end value")
@@ -756,15 +796,12 @@ class Encoding:
                 for v, val in cands[g].pre:
                     if v in self.St[N]:
                         f.clause([-self.Inc[0][i], -self.act(i, g), wr[v]] + self.holds(N, v, val))
-            wr = {v: f.OR(K("cycle-wrote", i + 1, v), [wr[v], f.AND(K("cycle-writes", i, v), [self.InC[i], self.Wt[i][v]])])
-                  for v in self.St[N]}
+            wr = {v: self.upper(K("cycle-wrote", i + 1, v), [wr[v]], [self.InC[i], self.Wt[i][v]]) for v in self.St[N]}
 
     def _round_step(self, name: str, r: int, i: int, ge: list[int], hit: list[int], n: int) -> list[int]:
-        f = self.f
         row = [TRUE]
         for j in range(1, n + 1):
-            step = f.AND(K(f"{name}-step", r, i, j), [ge[j - 1], self.InC[i], hit[j - 1]])
-            row.append(f.OR(K(name, r, i + 1, j), [ge[j], step]))
+            row.append(self.upper(K(name, r, i + 1, j), [ge[j]], [ge[j - 1], self.InC[i], hit[j - 1]]))
         return row
 
     # ---- objective

@@ -1,0 +1,268 @@
+"""Pictures: `tabula render` (SVG structure, PNG output, program pictures, exit codes) and the rasteriser."""
+
+from __future__ import annotations
+
+import base64
+import json
+import shutil
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+from conftest import EXAMPLES_DIR, REPO
+from test_maps import decode_png
+
+from tabula.model.load import load_case
+from tabula.session import Session
+from tabula.sketch.picture import Poly, Rect, Scene, Text, scene_to_png, scene_to_svg, text_width, wrap
+
+SVG = "{http://www.w3.org/2000/svg}"
+HAS_DOT = shutil.which("dot") is not None
+
+
+def classes(el: ET.Element) -> set[str]:
+    return set(el.get("class", "").split())
+
+
+def parse(path: Path) -> ET.Element:
+    return ET.fromstring(path.read_text(encoding="utf-8"))
+
+
+def find(root: ET.Element, tag: str, cls: str) -> list[ET.Element]:
+    return [el for el in root.iter(f"{SVG}{tag}") if cls in classes(el)]
+
+
+@pytest.fixture(scope="module")
+def spill_svg(tmp_path_factory) -> ET.Element:
+    from tabula.cli import main
+
+    out = tmp_path_factory.mktemp("render") / "spill.svg"
+    assert main(["render", str(EXAMPLES_DIR / "spill.json"), "-o", str(out)]) == 0
+    return parse(out)
+
+
+@pytest.fixture(scope="module")
+def spill_session() -> Session:
+    return Session.from_case(load_case(EXAMPLES_DIR / "spill.json"))
+
+
+# ---------------------------------------------------------------- the map picture
+
+
+def test_one_polygon_per_region(spill_svg):
+    case = load_case(EXAMPLES_DIR / "spill.json")
+    regions = find(spill_svg, "polygon", "region")
+    assert [p.get("data-region") for p in regions] == list(case.world.region_names)
+    assert [p.get("data-region") for p in regions if p.get("data-avoid") == "true"] == ["spill"]
+    labels = {t.text for t in find(spill_svg, "text", "region-label")}
+    assert {"cashiers", "aisle_2", "beverages_section", "spill (avoid)"} <= labels
+
+
+def test_one_sketch_polyline_per_recording(spill_svg):
+    sketches = find(spill_svg, "polyline", "sketch")
+    assert [s.get("data-recording") for s in sketches] == ["0", "1", "2"]
+    assert [s.get("data-regions") for s in sketches] == [
+        "cashiers → aisle_2 → meat_section → beverages_section",
+        "beverages_section → beverages_section",
+        "beverages_section → cashiers",
+    ]
+    case = load_case(EXAMPLES_DIR / "spill.json")
+    for sketch, rec in zip(sketches, case.recordings):
+        assert len(sketch.get("points").split()) == len(rec.sketch.points)
+    assert len(find(spill_svg, "circle", "sketch-start")) == 3
+
+
+def test_numbered_steps_at_the_visited_regions(spill_svg, spill_session):
+    program = spill_session.program
+    states = [s for s in program.states if s.id != "start"]
+    on_map = [c for c in find(spill_svg, "circle", "step") if "panel-step" not in classes(c)]
+    assert [c.get("data-step") for c in on_map] == [str(n) for n in range(1, len(states) + 1)]
+    assert [c.get("data-location") for c in on_map] == [s.location for s in states]
+    labels = [t.text for t in find(spill_svg, "text", "step-label") if "panel-step-label" not in classes(t)]
+    assert labels == [str(n) for n in range(1, len(states) + 1)]
+    captions = {t.get("data-step"): t.text for t in find(spill_svg, "text", "step-caption")}
+    assert captions["4"].startswith('say("Please avoid the spill')
+    assert all(c.get("data-location") != "spill" for c in on_map), "the robot never goes to the spill"
+
+
+def test_panel_reads_the_program_out(spill_svg):
+    panel = [t.text for t in spill_svg.iter(f"{SVG}text") if classes(t) & {"panel", "panel-head"}]
+    assert "Recording 1: the main program" in panel
+    assert "Recording 2: a branch at step 3 (beverages_section)" in panel
+    assert "when someone approaches at step 3 (beverages_section):" in panel
+    assert any(line.startswith("when it hears “go home”") for line in panel)
+    assert panel.count("then stop") == 3
+
+
+def test_map_is_embedded_as_a_png(spill_svg):
+    (image,) = find(spill_svg, "image", "map")
+    href = image.get("href")
+    assert href.startswith("data:image/png;base64,")
+    header, rows = decode_png(base64.b64decode(href.split(",", 1)[1]))
+    assert header["colour"] == 3 and len(rows) == header["height"]
+    # the crop keeps the map's aspect: pixels are square on the canvas
+    assert float(image.get("width")) / header["width"] == pytest.approx(
+        float(image.get("height")) / header["height"], rel=1e-3)
+
+
+def test_svg_is_deterministic(tmp_path, run_cli):
+    a, b = tmp_path / "a.svg", tmp_path / "b.svg"
+    assert run_cli("render", EXAMPLES_DIR / "tidy.json", "-o", a).code == 0
+    assert run_cli("render", EXAMPLES_DIR / "tidy.json", "-o", b).code == 0
+    assert a.read_bytes() == b.read_bytes()
+
+
+def test_svg_goes_to_stdout_without_output(run_cli):
+    result = run_cli("render", EXAMPLES_DIR / "groceries.json")
+    assert result.code == 0
+    root = ET.fromstring("\n".join(result.out))
+    assert root.tag == f"{SVG}svg" and len(find(root, "polygon", "region")) == 5
+
+
+def test_png_matches_the_svg_canvas(tmp_path, run_cli):
+    svg, png = tmp_path / "g.svg", tmp_path / "g.png"
+    assert run_cli("render", EXAMPLES_DIR / "groceries.json", "-o", svg).code == 0
+    assert run_cli("render", EXAMPLES_DIR / "groceries.json", "-o", png).code == 0
+    header, rows = decode_png(png.read_bytes())
+    root = parse(svg)
+    assert (header["width"], header["height"]) == (int(root.get("width")), int(root.get("height")))
+    assert header["colour"] == 2 and len(set(rows)) > 50, "a real picture, not a blank canvas"
+    again = tmp_path / "again.png"
+    assert run_cli("render", EXAMPLES_DIR / "groceries.json", "-o", again).code == 0
+    assert again.read_bytes() == png.read_bytes()
+
+
+def test_no_trace_draws_no_steps(tmp_path, run_cli):
+    out = tmp_path / "t.svg"
+    assert run_cli("render", EXAMPLES_DIR / "tidy.json", "--no-trace", "-o", out).code == 0
+    root = parse(out)
+    assert not find(root, "circle", "step") and len(find(root, "polyline", "sketch")) == 1
+
+
+def test_region_name_sketches_are_drawn_through_the_regions(tmp_path, run_cli):
+    case = json.loads((EXAMPLES_DIR / "groceries.json").read_text(encoding="utf-8"))
+    case["recordings"][0]["sketch"] = ["home base", "garage", "kitchen", "garage"]
+    case["map"]["image"] = str(EXAMPLES_DIR / "maps" / "map_small.pgm")
+    path, out = tmp_path / "regions.json", tmp_path / "regions.svg"
+    path.write_text(json.dumps(case), encoding="utf-8")
+    assert run_cli("render", path, "-o", out).code == 0
+    (sketch,) = find(parse(out), "polyline", "sketch")
+    assert sketch.get("data-kind") == "regions" and len(sketch.get("points").split()) == 4
+
+
+# ---------------------------------------------------------------- exit codes and errors
+
+
+def test_unknown_picture_extension_is_bad_input(tmp_path, run_cli):
+    result = run_cli("render", EXAMPLES_DIR / "tidy.json", "-o", tmp_path / "t.gif")
+    assert result.code == 2 and len(result.err) == 1 and ".svg or .png" in result.err[0]
+    assert not list(tmp_path.iterdir())
+
+
+def test_sketch_off_the_map_is_bad_input(tmp_path, run_cli):
+    case = json.loads((EXAMPLES_DIR / "tidy.json").read_text(encoding="utf-8"))
+    case["recordings"][0]["sketch"]["polyline"].insert(1, [-60.0, -22.5])
+    case["map"]["image"] = str(EXAMPLES_DIR / "maps" / "map_small.pgm")
+    path = tmp_path / "off.json"
+    path.write_text(json.dumps(case), encoding="utf-8")
+    result = run_cli("render", path, "-o", tmp_path / "off.svg")
+    assert result.code == 2 and len(result.err) == 1
+    assert "recordings[0].sketch.polyline[1]" in result.err[0] and "off the map" in result.err[0]
+    assert not (tmp_path / "off.svg").exists()
+
+
+def test_missing_map_image_is_bad_input(tmp_path, run_cli):
+    case = json.loads((EXAMPLES_DIR / "tidy.json").read_text(encoding="utf-8"))
+    path = tmp_path / "nomap.json"  # maps/map_small.pgm is not next to it
+    path.write_text(json.dumps(case), encoding="utf-8")
+    result = run_cli("render", path)
+    assert result.code == 2 and "map.image" in result.err[0] and "no such map image" in result.err[0]
+
+
+def test_nothing_to_draw_is_bad_input(run_cli):
+    result = run_cli("render", REPO / "tests" / "reference" / "cases" / "T1_groceries.json")
+    assert result.code == 2 and "nothing to draw" in result.err[0]
+
+
+def test_no_admissible_trace_still_draws_and_exits_1(tmp_path, run_cli):
+    case = json.loads((EXAMPLES_DIR / "tidy.json").read_text(encoding="utf-8"))
+    case["recordings"][0]["utterance"] = "Tell the story of Cinderella."
+    case["map"]["image"] = str(EXAMPLES_DIR / "maps" / "map_small.pgm")
+    path, out = tmp_path / "story.json", tmp_path / "story.svg"
+    path.write_text(json.dumps(case), encoding="utf-8")
+    result = run_cli("render", path, "-o", out)
+    assert result.code == 1 and "no admissible trace" in result.err[-1]
+    texts = [t.text for t in parse(out).iter(f"{SVG}text")]
+    assert any(t and t.startswith("no program:") for t in texts)
+
+
+# ---------------------------------------------------------------- program pictures
+
+
+@pytest.mark.skipif(not HAS_DOT, reason="graphviz is not installed")
+def test_program_picture_svg_and_png(tmp_path, run_cli, spill_session):
+    svg, png = tmp_path / "p.svg", tmp_path / "p.png"
+    assert run_cli("render", EXAMPLES_DIR / "spill.json", "--program", "-o", svg).code == 0
+    root = parse(svg)
+    texts = " ".join(t.text or "" for t in root.iter(f"{SVG}text"))
+    for state in spill_session.program.states:
+        assert state.location in texts
+    assert "approach" in texts and 'hear "go home"' in texts
+    assert run_cli("render", EXAMPLES_DIR / "spill.json", "--program", "-o", png).code == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_program_picture_without_graphviz_is_a_clear_error(tmp_path, run_cli, monkeypatch):
+    import tabula.sketch.picture as picture
+
+    monkeypatch.setattr(picture.shutil, "which", lambda name: None)
+    result = run_cli("render", EXAMPLES_DIR / "groceries.json", "--program", "-o", tmp_path / "p.svg")
+    assert result.code == 2 and len(result.err) == 1 and "graphviz is not installed" in result.err[0]
+    assert not (tmp_path / "p.svg").exists()
+
+
+# ---------------------------------------------------------------- the pictures in docs/
+
+
+@pytest.mark.parametrize("name", ["groceries", "spill", "hospital", "tidy"])
+def test_docs_pictures_are_up_to_date(name):
+    """docs/pictures/NAME.svg is what `python -m tabula.sketch.picture --all` draws today."""
+    from tabula.sketch.picture import picture_files
+
+    committed = REPO / "docs" / "pictures" / f"{name}.svg"
+    fresh = picture_files(EXAMPLES_DIR / f"{name}.json", committed.parent, program=False, png=False)
+    assert committed.read_bytes() == fresh[committed], "run: python -m tabula.sketch.picture --all"
+    for suffix in (".png", "-program.svg"):
+        if name != "hospital" or suffix == ".png":
+            assert (committed.parent / f"{name}{suffix}").is_file()
+
+
+# ---------------------------------------------------------------- the rasteriser
+
+
+def test_rasteriser_fills_polygons_strokes_lines_and_draws_text():
+    scene = Scene(width=60, height=40)
+    scene.add(Rect(0, 0, 20, 20, fill=(255, 0, 0)))
+    scene.add(Poly(((30, 0), (50, 0), (30, 20)), fill=(0, 0, 255), stroke=None))
+    scene.add(Poly(((0, 30), (60, 30)), closed=False, stroke=(0, 128, 0), stroke_width=4))
+    scene.add(Text(40, 39, "i", size=1, fill=(0, 0, 0)))
+    header, rows = decode_png(scene_to_png(scene))
+    pixel = lambda x, y: tuple(rows[y][3 * x : 3 * x + 3])  # noqa: E731
+    assert pixel(10, 10) == (255, 0, 0) and pixel(25, 10) == (255, 255, 255)
+    assert pixel(33, 3) == (0, 0, 255) and pixel(48, 18) == (255, 255, 255), "only the triangle's half is filled"
+    assert pixel(10, 30) == (0, 128, 0) and pixel(10, 26) == (255, 255, 255)
+    # the 'i' glyph: its dot at row 0 and stem at rows 2-6 of the cell, column 2
+    assert pixel(42, 32) == (0, 0, 0) and pixel(42, 33) == (255, 255, 255) and pixel(42, 36) == (0, 0, 0)
+
+
+def test_svg_escapes_text():
+    svg = scene_to_svg(Scene(width=10, height=10, items=[Text(0, 9, 'say("a & b") <x>')]))
+    (text,) = ET.fromstring(svg).iter(f"{SVG}text")
+    assert text.text == 'say("a & b") <x>'
+
+
+def test_wrap_respects_the_width():
+    lines = wrap("when someone approaches the aisle say please avoid the spill", text_width("x" * 20, 2), 2)
+    assert all(len(line) <= 20 for line in lines) and " ".join(lines).split() == (
+        "when someone approaches the aisle say please avoid the spill".split())
+    assert wrap("a" * 45, text_width("x" * 20, 2), 2) == ["a" * 20, "a" * 20, "a" * 5]
