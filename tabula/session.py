@@ -13,6 +13,7 @@ results of the recordings before it are kept.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Callable
 
 from tabula.errors import InputError
@@ -76,14 +77,24 @@ class Session:
         self.backend = get_backend(backend)
         self.hint_source = hints or _parse_with_language
         self.map_ref = map_ref
+        self.bounds = None  # the occupancy map polyline sketches must stay on, if any
         self.time_limit = time_limit
         self._recordings: list[Recording] = []
         self._outcomes: list[Outcome] = []
 
     @classmethod
-    def from_case(cls, case: Case, **options) -> "Session":
-        """A session holding every recording of ``case``, synthesized in order."""
+    def from_case(cls, case: Case, base_dir: str | Path | None = None, **options) -> "Session":
+        """A session holding every recording of ``case``, synthesized in order.
+
+        ``base_dir`` is where the case file lies (its map image is relative to it). When the case
+        has a map or region polygons, its geometry is validated first (overlaps, regions or
+        sketches off the map, sketches through avoided regions).
+        """
         session = cls(case.domain, case.world, case.penalties, map_ref=case.map, **options)
+        if case.map is not None or any(r.polygon is not None for r in case.world.regions):
+            from tabula.sketch.geometry import validate_case_geometry
+
+            session.bounds = validate_case_geometry(case, base_dir)
         for recording in case.recordings:
             session.add_recording(recording)
         return session
@@ -144,7 +155,7 @@ class Session:
                 break
             program = attach(
                 program, self.domain.name, o.index, o.waypoints.start, o.result.trace, o.hints.trigger,
-                self.domain.move_action, o.recording.utterance,
+                self.domain.move_action, o.recording.utterance, world=o.world_before,
             )
         return program
 
@@ -162,7 +173,8 @@ class Session:
         if isinstance(sketch, PolylineSketch):
             from tabula.sketch.geometry import polyline_regions
 
-            return waypoints_from_regions(polyline_regions(sketch.points, world, field=f"recordings[{index}].sketch"))
+            regions = polyline_regions(sketch.points, world, field=f"recordings[{index}].sketch", bounds=self.bounds)
+            return waypoints_from_regions(regions)
         return waypoints_from_regions(sketch.regions)
 
     def _synthesize(self, index: int) -> Outcome:

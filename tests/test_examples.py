@@ -132,16 +132,13 @@ def test_spill_go_to_the_aisle_warn_whoever_approaches_go_home_on_command():
     assert warn.kind == "branch" and warn.source == aisle and warn.trigger == APPROACH
     assert visits(program, 1) == [
         ("beverages_section", (act("say", "=Please avoid the spill in this area. It will be cleaned shortly"),))]
-    assert home.kind == "branch" and home.trigger == hear("go home")
+    assert warn.returns_to == aisle, "after the warning the robot waits in the aisle again"
+    assert home.kind == "branch" and home.trigger == hear("go home") and home.source == aisle
     assert visits(program, 2) == [("cashiers", ())]
     assert all(s.location != "spill" for s in program.states), "never at(spill)"
     assert session.world.region("spill").avoid, "the avoid region stays in the world for verification"
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "BUG tabula/program/fold.py _source_state: a polyline sketch starts in a region (entrance), but the state "
-    "recording 0 made there is at the object inside it (person), so recording 1 cannot attach "
-    "('an attached recording must start at a location of the program so far (person)')"))
 def test_hospital_offer_to_escort_escort_on_yes_and_return():
     _, program = program_of("hospital")
     offer, escort = program.recordings
@@ -181,12 +178,12 @@ main program (recording 0: "")
   1. at aisle_2: (nothing)
   2. at meat_section: (nothing)
   3. at beverages_section: (nothing)
-  then stop
+  then wait for a branch below
 branch 1 from beverages_section (recording 1: "When someone approaches the aisle, say, \\"Please avoid the spill \
 in this area. It will be cleaned shortly.\\"")
   on approach: go to beverages_section
   1. at beverages_section: say("Please avoid the spill in this area. It will be cleaned shortly")
-  then stop
+  then continue at beverages_section (recording 0)
 branch 2 from beverages_section (recording 2: "When I say \\"go home\\"")
   on hear "go home": go to cashiers
   1. at cashiers: (nothing)

@@ -140,8 +140,8 @@ def test_spill_example():
     assert home == ["beverages_section", "cashiers"]
     utterances = [r.utterance for r in case.recordings]
     assert utterances[0] == ""
-    assert utterances[1].startswith("When someone approaches the aisle, say please avoid the spill in this area")
-    assert utterances[2] == "When I say go home"
+    assert utterances[1].startswith('When someone approaches the aisle, say, "Please avoid the spill in this area')
+    assert utterances[2] == 'When I say "go home"'
     assert case.world.region("spill").avoid is True
     assert not case.world.region("beverages_section").avoid
 
@@ -150,10 +150,10 @@ def test_hospital_example():
     case = load_case(EXAMPLES_DIR / "hospital.json")
     assert case.domain.name == "hospital"
     assert case.world.container_of("person") == "entrance"
-    assert _sketches(case) == [["lobby", "entrance"], ["person", "visitor center", "entrance"]]
+    assert _sketches(case) == [["lobby", "entrance"], ["entrance", "visitor center", "entrance"]]
     assert case.recordings[0].utterance.startswith("Tell people the directions to the visitor center.")
     assert "would you like me to escort you there?" in case.recordings[0].utterance
-    assert case.recordings[1].utterance == "If they say yes"
+    assert case.recordings[1].utterance == 'If they say "yes"'
 
 
 def test_tidy_example():

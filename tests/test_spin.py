@@ -136,7 +136,7 @@ def example_session(path):
     from tabula.model.load import load_case
     from tabula.session import Session
 
-    return Session.from_case(load_case(path))
+    return Session.from_case(load_case(path), base_dir=path.parent)
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)

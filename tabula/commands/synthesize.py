@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 FORMATS = ("text", "json", "dot", "legacy")
 
@@ -37,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
     from tabula.session import Session
 
     case = load_case(args.case)
-    session = Session.from_case(case, backend=args.backend, time_limit=args.time_limit)
+    session = Session.from_case(case, Path(args.case).parent, backend=args.backend, time_limit=args.time_limit)
     if args.stats:
         for o in session.outcomes:
             r = o.result

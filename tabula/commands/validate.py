@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -13,10 +14,15 @@ def run(args: argparse.Namespace) -> int:
     from tabula.errors import InputError
     from tabula.model.load import load_case
 
+    from tabula.sketch.geometry import validate_case_geometry
+
     cases = []
     for path in args.case:  # all validated before anything is printed
         try:
-            cases.append(load_case(path))
+            case = load_case(path)
+            if case.map is not None or any(r.polygon is not None for r in case.world.regions):
+                validate_case_geometry(case, Path(path).parent)
+            cases.append(case)
         except InputError as exc:
             if len(args.case) == 1:
                 raise

@@ -59,8 +59,10 @@ def load_input(path: str, domain_name: str | None = None, backend: str = "astar"
     from tabula.session import Session
     from tabula.verify import session_waypoints
 
+    from pathlib import Path
+
     case = load_case(path)
-    session = Session.from_case(case, backend=backend)
+    session = Session.from_case(case, base_dir=Path(path).parent, backend=backend)
     domain = case.domain if domain_name is None else load_domain(domain_name)
     return Loaded(session.program, domain, session.world, session_waypoints(session), session, session.failed)
 

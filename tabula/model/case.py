@@ -57,7 +57,8 @@ class Penalties(Frozen):
 
 
 class MapRef(Frozen):
-    """A ROS map_server occupancy grid used as background: image path (relative to the case file) and geometry."""
+    """A ROS map_server occupancy grid used as background: image path (written relative to the case file,
+    made absolute when the case is loaded from a file) and geometry."""
 
     image: str
     resolution: float = Field(gt=0)

@@ -50,7 +50,8 @@ class RecordingPart(Frozen):
     trigger: ActionCall | None = None
     visits: tuple[str, ...]  # state ids of its first visits, in trace order
     loop_to: str | None = None  # state id the lasso closes at
-    rejoins: str | None = None  # state id of an earlier recording it enters at the end
+    rejoins: str | None = None  # state id of an earlier recording its last move enters
+    returns_to: str | None = None  # state id of an earlier recording at the place its last visit is
     utterance: str = ""
 
 

@@ -3,7 +3,8 @@
 Per recording: a ``PROGRAM (i, main|branch)`` header; for the main recording ``init:`` and the
 first visit; for a branch ``from:`` and its start point; a ``branch condition`` (the trigger)
 and ``branch destination`` when there is one (always for a branch); then each first visit as
-``waypoint:`` with its ``>> acts`` and, if it has a successor, ``goto >>``.
+``waypoint:`` with its ``>> acts`` and, if it has a successor, ``goto >>``. The original has no
+returns of a branch to an earlier state, so a return is not printed.
 """
 
 from __future__ import annotations

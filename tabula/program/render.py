@@ -115,8 +115,11 @@ def render_text(program: Program) -> str:
             lines.append(f"  {n}. at {state.location}: {acts}")
         if part.loop_to:
             lines.append(f"  then repeat from {names[part.loop_to]}")
-        elif part.rejoins:
-            lines.append(f"  then continue at {names[part.rejoins]} (recording {program.state(part.rejoins).recording})")
+        elif part.rejoins or part.returns_to:
+            target = part.rejoins or part.returns_to
+            lines.append(f"  then continue at {names[target]} (recording {program.state(target).recording})")
+        elif part.visits and any(t.source == part.visits[-1] for t in program.transitions):
+            lines.append("  then wait for a branch below")
         else:
             lines.append("  then stop")
     return "\n".join(lines) + "\n"

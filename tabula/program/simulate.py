@@ -311,7 +311,8 @@ def decide(graph: StepGraph, state_id: str, script: list[str]) -> tuple[int, lis
 
     A token is consumed only where there is a choice (a guarded way out, or several unguarded ones):
     an event token takes the first transition on that event; ``to:STATE`` takes the first transition to
-    that state; ``-`` (or an exhausted script) means no event: the first unguarded way out, or wait.
+    that state; ``#N`` the N-th way out of the state (program order); ``-`` (or an exhausted script)
+    means no event: the first unguarded way out, or wait.
     A token that fits no way out here is ignored (the robot is not listening for it) and the next one is read.
     """
     outs = graph.outgoing[state_id]
@@ -327,6 +328,9 @@ def decide(graph: StepGraph, state_id: str, script: list[str]) -> tuple[int, lis
         if token.strip().lower().startswith("to:"):
             wanted = token.strip()[3:].strip()
             match = [i for i in outs if graph.transition(i).target == wanted]
+        elif re.fullmatch(r"#\d+", token.strip()):
+            n = int(token.strip()[1:])
+            match = [outs[n - 1]] if 1 <= n <= len(outs) else []
         else:
             key = _token_key(token)
             match = [i for i in guarded if _token_key(event_token(graph.transition(i).event)) == key]  # type: ignore[arg-type]
@@ -354,7 +358,7 @@ def script_token(graph: StepGraph, state_id: str, chosen: int) -> str | None:
     first_to = next(i for i in graph.outgoing[state_id] if graph.transition(i).target == t.target)
     if first_to == p.transition:
         return f"to:{t.target}"
-    raise ValueError(f"transition {p.transition} cannot be chosen by a script")  # pragma: no cover
+    return f"#{graph.outgoing[state_id].index(p.transition) + 1}"
 
 
 # ---------------------------------------------------------------- simulating

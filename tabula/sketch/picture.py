@@ -43,6 +43,7 @@ __all__ = [
     "case_scene",
     "render_case",
     "program_picture",
+    "picture_files",
     "main",
 ]
 

@@ -10,8 +10,9 @@ runs with a broken precondition, so precondition safety is the LTL formula ``[] 
 SPIN as packaged by Debian is built without the next operator ``X``. A property using ``next`` is
 shifted instead: with *k* the deepest nesting of ``next``, the model keeps the values of each atom over
 the last *k* steps (``h_<atom>_<d>`` is the atom *d* steps ago), an atom under *j* ``next`` operators
-reads its value *k - j* steps ago, and the formula is evaluated from step *k* on: ``(!(t >= k)) U ((t >= k) && F')``, where ``t`` counts the
-steps taken (up to the deepest *k* of all claims of the model).
+reads its value *k - j* steps ago, and the formula is evaluated at step *k*: ``[] ((t == k) -> F')``, where ``t`` counts the steps taken up to
+one more than the deepest *k* of all claims of the model (so ``t == k`` holds at step *k* only). (The
+equivalent ``(!(t >= k)) U ((t >= k) && F')`` makes SPIN's LTL translator take minutes on nested untils.)
 """
 
 from __future__ import annotations
@@ -180,11 +181,11 @@ class _Exporter:
             for d in range(1, self.history[n] + 1):
                 lines.append(f"bool h{n}_{d} = 0;")
         if kmax:
-            lines.append("byte t = 0;  /* steps taken, counted up to the deepest next */")
+            lines.append("byte t = 0;  /* steps taken, counted up to one more than the deepest next */")
         lines.extend(defines)
         lines += ["", "active proctype robot() {", "  do", *options, "  od", "}"]
         for name, body, k in claims:
-            formula = f"(!(t >= {k})) U ((t >= {k}) && ({body}))" if k and name != SAFETY else body
+            formula = f"[] ((t == {k}) -> ({body}))" if k and name != SAFETY else body
             lines.append(f"ltl {name} {{ {formula} }}")
         return PromelaModel("\n".join(lines) + "\n", tuple(name for name, _, _ in claims))
 
@@ -207,7 +208,7 @@ class _Exporter:
                 parts.append(f"h{n}_{d} = h{n}_{d - 1}")
             parts.append(f"h{n}_1 = a{n}")
         if kmax:
-            parts.append(f"if :: t < {kmax} -> t++ :: else -> skip fi")
+            parts.append(f"if :: t <= {kmax} -> t++ :: else -> skip fi")
         p = self.steps.positions[pid]
         if p.kind in ("wait", "start"):
             parts.append("bad = 0")

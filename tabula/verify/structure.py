@@ -2,14 +2,14 @@
 
 * **reachability** — every state can be reached from ``start`` (error);
 * **dead ends** — a state with no way out that is not a declared end (error); the declared ends are the
-  last visits of recordings that neither loop nor rejoin another recording;
+  last visits of recordings that neither loop nor rejoin (or return to) another recording's state;
 * **nondeterminism** — a state with two ways out on the same event, two ways out without an event, or a
   branch attached without an event beside another way out (a *warning*: the program can still run, but
   which way it goes is not determined by what happens). An unguarded way out beside guarded ones is
   deterministic — an event, when it happens, takes its branch; otherwise the robot goes on — unless the
   unguarded one is itself an attached branch;
 * **regions** — each sketched region (waypoint) of every recording is matched by the location of one of
-  that recording's states (or the state it rejoins): the location is the region or lies inside it in the
+  that recording's states (or the state it rejoins or returns to): the location is the region or lies inside it in the
   world (error). Needs the recordings' waypoints, so it runs only when verifying a case.
 """
 
@@ -46,9 +46,14 @@ def _name(program: Program, state_id: str) -> str:
     return f"{state_id} ({program.state(state_id).location})"
 
 
+def _continues_at(part) -> str | None:
+    """The state a recording goes on at after its last visit: its loop, rejoin or return, if any."""
+    return part.loop_to or part.rejoins or getattr(part, "returns_to", None)
+
+
 def declared_ends(program: Program) -> set[str]:
-    """Last visits of recordings that neither loop nor rejoin."""
-    return {p.visits[-1] for p in program.recordings if p.visits and p.loop_to is None and p.rejoins is None}
+    """Last visits of recordings that neither loop nor rejoin nor return to an earlier state."""
+    return {p.visits[-1] for p in program.recordings if p.visits and _continues_at(p) is None}
 
 
 def _branch_starts(program: Program) -> dict[int, int]:
@@ -134,6 +139,8 @@ def _regions(program: Program, waypoints: Mapping[int, Sequence[str]], world: Wo
     findings = []
     for part in program.recordings:
         states = [*part.visits, *([part.rejoins] if part.rejoins else [])]
+        if getattr(part, "returns_to", None):
+            states.append(part.returns_to)
         locations = [program.state(s).location for s in states]
         for n, region in enumerate(dict.fromkeys(waypoints.get(part.index, ())), 1):
             hit = any(loc == region or (world is not None and loc in world and world.is_inside(loc, region))
