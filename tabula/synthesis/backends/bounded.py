@@ -292,20 +292,28 @@ class Analysis:
     rounds: int
     structural_bound: int
     signature_path: int
+    min_actions: int = 0
+    min_creation_cost: int = 0
     reason: str | None = None
 
     # ---- bounds
-    def lower_bound(self, n: int) -> int:
-        """The least cost of any trace with ``n`` first-visit positions: ``V`` moves and ``n - V``
-        actions, at most ``n - V`` of the visits non-empty."""
+    def lower_bound(self, n: int) -> int | None:
+        """The least cost of any trace with ``n`` first-visit positions (None: there is none).
+
+        ``V >= 1`` moves and ``A = n - V >= min_actions`` actions, at most ``A`` of the visits
+        non-empty, plus the creations every admissible trace makes (:func:`_creation_lower_bound`).
+        """
         na, ew = self.problem.penalties.new_action, self.problem.penalties.empty_waypoint
-        return min((n - v) * na + max(0, 2 * v - n) * ew for v in range(1, n + 1))
+        costs = [(n - v) * na + max(0, 2 * v - n) * ew for v in range(1, n - self.min_actions + 1)]
+        return min(costs) + self.min_creation_cost if costs else None
 
     def cost_bound(self, cost: int) -> int:
-        """The largest ``n <= structural_bound`` whose lower bound does not exceed ``cost``."""
+        """The largest ``n <= structural_bound`` whose lower bound does not exceed ``cost``: no
+        trace with more first-visit positions costs ``cost`` or less."""
         best = 1
         for n in range(1, self.structural_bound + 1):
-            if self.lower_bound(n) <= cost:
+            lb = self.lower_bound(n)
+            if lb is not None and lb <= cost:
                 best = n
         return best
 
@@ -364,7 +372,55 @@ def analyse(problem: TraceProblem) -> Analysis:
         rounds=rounds, structural_bound=structural, signature_path=lam,
     )
     analysis.reason = _precheck(p, analysis)
+    if analysis.reason is None:
+        analysis.min_actions = _action_lower_bound(p, analysis)
+        analysis.min_creation_cost = _creation_lower_bound(p, analysis)
     return analysis
+
+
+def _action_lower_bound(p: TraceProblem, a: Analysis) -> int:
+    """Hints no move can match, with pairwise disjoint candidates: each needs its own action (one
+    first-visit action may match several hints, in the first visits and in the replay, only if
+    they share its candidate)."""
+    chosen: list[frozenset[int]] = []
+    for matches in a.hint_matches:
+        if any(p.candidates[g].is_move for g in matches):
+            continue
+        if all(matches.isdisjoint(c) for c in chosen):
+            chosen.append(matches)
+    return len(chosen)
+
+
+def _creation_lower_bound(p: TraceProblem, a: Analysis) -> int:
+    """Creation cost every admissible trace pays.
+
+    An object the world does not hold, that is no waypoint and not the start, and that the robot
+    can only come to carry by an action taking it as a physical argument, is created the first
+    time it is used physically: used where it is not the visit's location, or at a visit of it
+    (the move there creates it), or carried (picked up earlier, which is such a use). So every
+    object that all candidates of some hint use is created (``forced``); on top of these, a hint
+    whose candidates all use some further such object adds at least the cheapest of them (only one
+    hint's share is counted, since several hints may share it).
+    """
+    cands = p.candidates
+    carry = p.carry_index
+
+    def unavoidable(o: str) -> bool:
+        if o in p.world or o in p.waypoints or o == p.start or p.initial_state[carry] == o:
+            return False
+        return all(o in cands[g].physical_args for g in a.reachable if (carry, o) in cands[g].post)
+
+    missing = {g: frozenset(o for o in cands[g].physical_args if unavoidable(o)) for g in a.reachable}
+    forced: set[str] = set()
+    for matches in a.hint_matches:
+        if matches and not any(cands[g].is_move for g in matches):
+            forced |= frozenset.intersection(*(missing[g] for g in matches))
+    total = sum(p.creation_cost(o) for o in forced)
+    extra = 0
+    for matches in a.hint_matches:
+        if matches and not any(cands[g].is_move for g in matches):
+            extra = max(extra, min(min((p.creation_cost(o) for o in missing[g] - forced), default=0) for g in matches))
+    return total + extra
 
 
 def _precheck(p: TraceProblem, a: Analysis) -> str | None:

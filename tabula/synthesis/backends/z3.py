@@ -82,7 +82,7 @@ class Z3Backend(BoundedBackend):
 
     name = "z3"
 
-    def __init__(self, *, time_limit: float = 60.0, seed: int = 0, engine: str = "wmax") -> None:
+    def __init__(self, *, time_limit: float = 60.0, seed: int = 0, engine: str = "") -> None:
         super().__init__(time_limit=time_limit)
         self.seed = seed
         self.engine = engine
