@@ -18,7 +18,7 @@ def test_every_subpackage_is_listed_in_pyproject():
 
 
 def test_wheel_holds_domains_and_language_data(tmp_path):
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(tmp_path), str(ROOT)], check=True)
+    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp_path), str(ROOT)], check=True)
     (wheel,) = tmp_path.glob("tabula-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {"tabula/domains/home.json", "tabula/domains/office.json", "tabula/language/data/lexnames",

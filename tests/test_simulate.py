@@ -138,11 +138,9 @@ def test_counterexamples_reproduce_in_simulate(name, text):
     assert not result.holds
     cx = result.counterexample
     sim, expected, got = reproduce(s.program, s.domain, cx)
-    assert got == expected[: len(got)] and len(got) == len(expected)
-    if text.startswith("always ("):  # the failing step (the invariant is false there) is in the stream
-        bad = next(i for i, st in enumerate(cx.steps) if st.position.kind != "wait" and i == len(cx.steps) - 1) \
-            if False else None
-        assert bad is None
+    assert got == expected
+    assert sim.end == ("waiting" if cx.steps[-1].position.kind == "wait" and s.program.outgoing(cx.steps[-1].position.state)
+                       else "done" if cx.steps[-1].position.kind == "wait" else "limit")
 
 
 def test_the_failing_step_of_an_invariant_appears():
