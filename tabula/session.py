@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from tabula.errors import InputError
+from tabula.errors import InputError, SketchError
 from tabula.model import Case, Domain, Hints, Penalties, PolylineSketch, Recording, World
 from tabula.model.case import MapRef
 from tabula.model.program import Program
@@ -184,6 +184,11 @@ class Session:
         waypoints = self._waypoints(index, recording, world)
         program = self.program
         rejoin = tuple(s.location for s in program.states if s.id != "start") if program else ()
+        if not (waypoints.points or hints.commands or hints.detached):
+            raise SketchError(
+                f"recordings[{index}].sketch", list(waypoints.drawn) or [waypoints.start],
+                "nothing to do: the sketch has no waypoint after its start point and the utterance no command",
+            )
         problem = build_problem(self.domain, world, waypoints, hints, self.penalties, rejoin=rejoin)
         result = self.backend.solve(problem, time_limit=self.time_limit)
         after = world.with_objects(result.created) if result.ok else world

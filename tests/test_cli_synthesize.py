@@ -113,3 +113,20 @@ def test_console_script_cold_start(tmp_path):
     )
     assert result.returncode == 0, result.stderr
     assert result.stdout.splitlines()[1] == "  on approach: go to groceries"
+
+
+def test_a_recording_with_nothing_to_do_is_bad_input(capsys, write_case):
+    case = {"format": "tabula-case/1", "domain": "home", "world": {"regions": ["home base"]},
+            "recordings": [{"utterance": "", "sketch": ["home base"]}]}
+    code, out, err = run(capsys, "synthesize", write_case(case))
+    assert code == 2 and out == ""
+    assert err.splitlines() == ["tabula synthesize: error: recordings[0].sketch: nothing to do: the sketch has no "
+                                "waypoint after its start point and the utterance no command (got ['home base'])"]
+
+
+def test_examples_run_from_another_directory(tmp_path, monkeypatch, capsys):
+    """Map images are relative to the case file, wherever the command runs."""
+    monkeypatch.chdir(tmp_path)
+    code, out, err = run(capsys, "synthesize", EXAMPLES_DIR / "spill.json")
+    assert code == 0, err
+    assert "branch 2 from beverages_section" in out

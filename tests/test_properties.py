@@ -307,7 +307,7 @@ def deterministic_program(seed: int) -> Program:
     return program(states, trans, loop_to=f"r0v{loop}" if loop is not None else None)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(seed=st.integers(0, 10_000), text=formulas())
 def test_checker_agrees_with_the_lasso_oracle(home, seed, text):
     prog = deterministic_program(seed)
@@ -331,7 +331,7 @@ def nondeterministic_program(seed: int) -> Program:
     return program(states, trans, loop_to=prog.recordings[0].loop_to)
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(seed=st.integers(0, 10_000), text=formulas())
 def test_every_counterexample_is_a_run_that_breaks_the_property(home, seed, text):
     prog = nondeterministic_program(seed)

@@ -244,7 +244,7 @@ def test_cli_failing_property_exits_1_with_counterexample(run_cli, program_file)
     assert r.code == 1
     text = "\n".join(r.out)
     assert "property 1: always (at(home base) -> !carrying): FAILS" in text
-    assert "[on hear:exit] moveTo(home base)" in text
+    assert any("moveTo(home base)" in line and "on hear:exit" in line for line in r.out)
     assert any(line.strip().startswith("reproduce: tabula simulate") and "hear:exit" in line for line in r.out)
 
 
@@ -332,3 +332,21 @@ def test_cli_export_promela_and_spin(run_cli, program_file, tmp_path):
     assert "ltl p0 {" in text and "ltl safe { [] (!bad) }" in text and "active proctype robot()" in text
     if spin_available():
         assert r.out[-1] == "spin: agrees on safety and every property"
+
+
+def test_cli_output_is_deterministic_across_hash_seeds(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    path = tmp_path / "t10.json"
+    path.write_text(render_json(reference_session("T10_groceries_extra_exit_condition").program), encoding="utf-8")
+    argv = [sys.executable, "-m", "tabula.cli", "verify", str(path), "--format", "json",
+            "-p", "eventually moveTo(home base)", "-p", "always (at(home base) -> !carrying) | eventually always grab",
+            "-p", "(eventually event(hear:exit)) until put"]
+    outputs = set()
+    for seed in ("1", "2", "3"):
+        done = subprocess.run(argv, capture_output=True, text=True, env={**os.environ, "PYTHONHASHSEED": seed})
+        assert done.returncode == 1, done.stderr
+        outputs.add(done.stdout)
+    assert len(outputs) == 1

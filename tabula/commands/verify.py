@@ -89,14 +89,14 @@ def describe_steps(steps, domain, loop_start: int | None = None) -> list[str]:
     previous = None
     for st in steps:
         p = st.position
-        event = f"[on {event_token(p.event)}] " if p.event is not None else ""
+        event = f"on {event_token(p.event)}" if p.event is not None else ""
         if previous is None:
             state = ", ".join(f"{v.name}={show_value(x)}" for v, x in zip(domain.state, st.robot))
         else:
             state = _changes(domain, previous, st.robot)
         mark = "->" if loop_start is not None and st.index == loop_start else "  "
         failed = f"  !! precondition fails: {'; '.join(st.failed)}" if st.failed else ""
-        lines.append(f"   {mark}{st.index:3}  {event}{p.describe():<34} at {p.location:<20} {state}{failed}".rstrip())
+        lines.append(f"   {mark}{st.index:3}  {p.describe():<34} {event:<16} at {p.location:<20} {state}{failed}".rstrip())
         previous = st.robot
     return lines
 

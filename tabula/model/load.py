@@ -329,7 +329,7 @@ def _native_case(data: dict, name: str, base_dir: Path | None) -> Case:
     penalties = _native_penalties(_require(data, "penalties", dict)) if "penalties" in data else Penalties()
     map_ref = _build(MapRef, "map", InputError, **_require(data, "map", dict)) if "map" in data else None
     if map_ref is not None and base_dir is not None and not Path(map_ref.image).is_absolute():
-        map_ref = map_ref.model_copy(update={"image": str(base_dir / map_ref.image)})  # the image is relative to the case
+        map_ref = map_ref.model_copy(update={"image": str((base_dir / map_ref.image).resolve())})  # relative to the case
     return _build(
         Case, "", InputError, name=data.get("name", name), domain=domain, world=world, recordings=recordings,
         penalties=penalties, map=map_ref,

@@ -57,9 +57,9 @@ def attach(
 ) -> Program:
     """The program with one more recording: the main one (``program`` None) or a branch.
 
-    A branch that ends, without a loop, at the location of an earlier recording's state returns
-    to that state (a warning given, the robot waits in the aisle again); one whose trace moves
-    into such a state at the end rejoins it.
+    A branch that ends, without a loop, at the location of an earlier recording's state that does
+    nothing but wait returns to that state (a warning given, the robot waits in the aisle again);
+    one whose trace moves into an earlier state at the end rejoins it.
     """
     states = list(program.states) if program else [ProgramState(id=START, location=start, recording=-1)]
     transitions = list(program.transitions) if program else []
@@ -75,7 +75,9 @@ def attach(
         rejoins = next(s.id for s in program.states if s.location == target and s.id != START)
     returns_to = None
     if program is not None and loop_to is None and rejoins is None and visits:
-        returns_to = next((s.id for s in program.states if s.location == visits[-1][0] and s.id != START), None)
+        returns_to = next(
+            (s.id for s in program.states if s.location == visits[-1][0] and s.id != START and not s.actions), None
+        )
     after = rejoins or returns_to or loop_to
     chain = [source, *ids, *([after] if after else [])]
     transitions.extend(

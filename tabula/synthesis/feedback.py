@@ -18,6 +18,7 @@
 from __future__ import annotations
 
 import dataclasses
+import time
 from dataclasses import dataclass
 from itertools import combinations
 from typing import TYPE_CHECKING, Literal
@@ -29,7 +30,7 @@ from tabula.synthesis.result import Status, SynthesisResult
 if TYPE_CHECKING:  # pragma: no cover
     from tabula.session import Outcome, Session
 
-__all__ = ["FeedbackWarning", "Requirement", "feedback", "guesses", "creations", "conflict", "minimal_conflict",
+__all__ = ["FeedbackWarning", "Requirement", "Conflict", "feedback", "guesses", "creations", "conflict", "minimal_conflict",
            "EXHAUSTIVE_LIMIT"]
 
 EXHAUSTIVE_LIMIT = 6
@@ -131,8 +132,8 @@ def guesses(outcome: "Outcome", time_limit: float = 10.0, node_limit: int = GUES
     hits ``node_limit`` are counted as undecided (named in the details, not among the equally cheap).
     """
     problem, result = outcome.problem, outcome.result
-    if not result.ok or result.cost is None:
-        return []
+    if result.status is not Status.optimal or result.cost is None or result.trace is None:
+        return []  # without a proven optimum there is nothing to compare with
     domain = problem.domain
     cost = result.cost.total
     out = []
@@ -214,48 +215,73 @@ def _restrict(problem: TraceProblem, keep: list[Requirement]) -> TraceProblem:
     return dataclasses.replace(problem, waypoints=waypoints, hints=hints, detached=detached)
 
 
-def minimal_conflict(problem: TraceProblem, time_limit: float = 10.0) -> list[Requirement] | None:
-    """A minimal infeasible set of ``problem``'s requirements, or None if the problem is not proven infeasible."""
-    cache: dict[tuple, bool] = {}
+@dataclass(frozen=True)
+class Conflict:
+    """Requirements of a problem that cannot hold together; ``minimal`` when dropping any one of them was
+    proven to make the problem feasible (False when a re-solve hit its time limit)."""
 
-    def infeasible(keep: list[Requirement]) -> bool:
+    requirements: tuple[Requirement, ...]
+    minimal: bool
+
+
+def minimal_conflict(problem: TraceProblem, time_limit: float = 10.0, budget: float = 60.0) -> Conflict | None:
+    """A minimal infeasible set of ``problem``'s requirements, or None if the problem is not proven infeasible.
+
+    Deletion: drop each requirement in turn and keep it dropped when the rest stays infeasible (each
+    re-solve has ``time_limit`` seconds; one that runs out keeps its requirement). Then, with at most
+    :data:`EXHAUSTIVE_LIMIT` requirements and within ``budget`` seconds in all, smaller subsets are tried
+    in order of size, so the set returned is the smallest one.
+    """
+    started = time.monotonic()
+    cache: dict[tuple, bool | None] = {}
+
+    def infeasible(keep) -> bool | None:
         if not keep:
             return False  # nothing required: the robot may stay where it is
         key = tuple((r.kind, r.index) for r in keep)
         if key not in cache:
-            cache[key] = _solve(_restrict(problem, keep), time_limit).status is Status.infeasible
+            status = _solve(_restrict(problem, list(keep)), time_limit).status
+            cache[key] = True if status is Status.infeasible else None if status is Status.timeout else False
         return cache[key]
 
-    current = _requirements(problem)
-    if not infeasible(current):
+    everything = _requirements(problem)
+    if infeasible(everything) is not True:
         return None
+    current = list(everything)
+    minimal = True
     for r in list(current):
         trial = [x for x in current if x != r]
-        if infeasible(trial):
+        verdict = infeasible(trial)
+        if verdict is True:
             current = trial
-    if len(current) > 1 and len(_requirements(problem)) <= EXHAUSTIVE_LIMIT:
-        everything = _requirements(problem)
+        elif verdict is None:
+            minimal = False
+    if minimal and len(current) > 1 and len(everything) <= EXHAUSTIVE_LIMIT:
         for size in range(1, len(current)):
             for subset in combinations(everything, size):
-                if infeasible(list(subset)):
-                    return list(subset)
-    return current
+                if time.monotonic() - started > budget:
+                    return Conflict(tuple(current), minimal)
+                if infeasible(subset) is True:
+                    return Conflict(tuple(subset), True)
+    return Conflict(tuple(current), minimal)
 
 
 def conflict(outcome: "Outcome", time_limit: float = 10.0) -> list[FeedbackWarning]:
     """For an infeasible recording, the smallest set of requirements that cannot hold together, in words."""
     if outcome.result.ok or outcome.result.status is not Status.infeasible:
         return []
-    core = minimal_conflict(outcome.problem, time_limit)
-    if not core:
+    found = minimal_conflict(outcome.problem, time_limit)
+    if not found:
         return []
+    core = found.requirements
     said = "; ".join(r.describe() for r in core)
     if len(core) == 1:
         message = (f"recording {outcome.index}: this requirement cannot be met: {said} "
                    f"({outcome.result.reason or 'no admissible trace'})")
     else:
-        message = (f"recording {outcome.index}: these {len(core)} requirements cannot all hold together: {said}; "
-                   f"dropping any one of them makes a program possible")
+        tail = "dropping any one of them makes a program possible" if found.minimal else \
+            "(not proven minimal: some re-solves ran out of time)"
+        message = f"recording {outcome.index}: these {len(core)} requirements cannot all hold together: {said}; {tail}"
     return [FeedbackWarning("conflict", outcome.index, message, tuple(r.describe() for r in core))]
 
 

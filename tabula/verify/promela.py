@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Sequence
 
 from tabula.errors import TabulaError
-from tabula.model import Speech, World
+from tabula.model import World
 from tabula.program.simulate import StepGraph, _bind
 from tabula.verify.properties import (
     Always, And, Atom, AtomEvaluator, Const, Eventually, Formula, Iff, Implies, Next, Not, Or, Property, Until,
@@ -170,7 +170,7 @@ class _Exporter:
         lines = [
             f"/* Tabula program exported for SPIN: domain {self.domain.name}, {len(steps.positions)} positions */",
             "/* value codes: " + ", ".join(f"{c}={_comment(v[1])}" for v, c in self.codes.items()) + " */",
-            f"byte pos = {steps.start};",
+            f"{'byte' if len(steps.positions) < 255 else 'short'} pos = {steps.start};",
             "bool bad = 0;",
         ]
         kind = "byte" if len(self.codes) < 255 else "short"
@@ -233,8 +233,6 @@ def export_promela(steps: StepGraph, properties: Sequence[Property] = (), *, wor
                    safety: bool = True) -> PromelaModel:
     """The Promela model of a program with one ``ltl`` claim per property (``p0``...) and, when ``safety``,
     the claim ``safe`` (precondition safety)."""
-    if len(steps.positions) > 250:
-        raise SpinError(f"the program has {len(steps.positions)} step positions; the Promela export handles 250")
     return _Exporter(steps, world).export(properties, safety)
 
 

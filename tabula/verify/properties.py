@@ -585,7 +585,7 @@ class _Checker:
                 go((f[2],) + rest, seen, nxt | {f}, post)
 
         go(tuple(sorted(obligations, key=repr)), frozenset(), frozenset(), frozenset())
-        result = sorted(out, key=repr)
+        result = sorted(out, key=lambda pair: (sorted(map(repr, pair[0])), sorted(map(repr, pair[1]))))
         self.memo[key] = result
         return result
 

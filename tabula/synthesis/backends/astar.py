@@ -441,6 +441,8 @@ class _Search:
             alts = " or ".join(a.describe() for a in p.hints[node.hk].alternatives)
             return f"core command {node.hk + 1} ({alts}): no reachable state meets its preconditions"
         missing = [e for d, e in enumerate(p.detached) if not node.det >> d & 1]
+        if not missing:
+            return "no trace ends at a visit after which every requirement holds"
         return f"the entity {missing[0]!r} cannot be used with every other requirement met"
 
     def result(self, status: Status, node: Node | None, started: float, expanded: int, reason: str | None = None) -> SynthesisResult:

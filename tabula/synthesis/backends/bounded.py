@@ -106,7 +106,7 @@ class Sink(Protocol):
         """``lo <= sum(c * x) <= hi`` over positive variables ``x`` (either bound may be None)."""
 
     def shape(self, rows: Sequence[tuple[int, int, int]]) -> None:
-        """Positions ``(move, action, end)``, each exactly one: a move first, then END absorbing."""
+        """Positions ``(move, action, end)``, each exactly one: a move or END first, END absorbing."""
 
     def comment(self, text: str) -> None: ...
 
@@ -115,7 +115,7 @@ class BaseSink:
     """Defaults for the optional sink primitives."""
 
     def shape(self, rows: Sequence[tuple[int, int, int]]) -> None:
-        self.clause([rows[0][0]])
+        self.clause([rows[0][0], rows[0][2]])
         for (_, _, end), (_, _, nxt) in zip(rows, rows[1:]):
             self.clause([-end, nxt])
 
@@ -294,6 +294,7 @@ class Analysis:
     signature_path: int
     min_actions: int = 0
     min_creation_cost: int = 0
+    forced_objects: tuple[str, ...] = ()
     reason: str | None = None
 
     # ---- bounds
@@ -374,7 +375,7 @@ def analyse(problem: TraceProblem) -> Analysis:
     analysis.reason = _precheck(p, analysis)
     if analysis.reason is None:
         analysis.min_actions = _action_lower_bound(p, analysis)
-        analysis.min_creation_cost = _creation_lower_bound(p, analysis)
+        analysis.min_creation_cost, analysis.forced_objects = _creation_lower_bound(p, analysis)
     return analysis
 
 
@@ -391,7 +392,7 @@ def _action_lower_bound(p: TraceProblem, a: Analysis) -> int:
     return len(chosen)
 
 
-def _creation_lower_bound(p: TraceProblem, a: Analysis) -> int:
+def _creation_lower_bound(p: TraceProblem, a: Analysis) -> tuple[int, tuple[str, ...]]:
     """Creation cost every admissible trace pays.
 
     An object the world does not hold, that is no waypoint and not the start, and that the robot
@@ -420,7 +421,7 @@ def _creation_lower_bound(p: TraceProblem, a: Analysis) -> int:
     for matches in a.hint_matches:
         if matches and not any(cands[g].is_move for g in matches):
             extra = max(extra, min(min((p.creation_cost(o) for o in missing[g] - forced), default=0) for g in matches))
-    return total + extra
+    return total + extra, tuple(sorted(forced))
 
 
 def _precheck(p: TraceProblem, a: Analysis) -> str | None:
@@ -613,7 +614,7 @@ class Encoding:
             f.linear([(1, nm)] + [(-1, self.act(i, g)) for g in nonmoves], 0, 0)
             self.Mv.append(mv)
             self.NM.append(nm)
-        f.sink.comment("shape: a move first; END is absorbing")
+        f.sink.comment("shape: a move first (or no first visit at all, for a rejoin); END is absorbing")
         f.sink.shape(list(zip(self.Mv, self.NM, self.E)))
         f.sink.comment("first visits go to distinct places")
         for t in targets:
@@ -636,6 +637,7 @@ class Encoding:
         self._progress()
         self._cost()
         self._closure()
+        self._redundant()
 
     def _state(self) -> None:
         """State of the variables that are written and read (by a precondition, or the carried item
@@ -712,8 +714,8 @@ class Encoding:
                 row.append(f.OR(K("covered", i + 1, d), [self.Cov[i][d], hit]))
             self.Cov.append(row)
         f.sink.comment("Met(i): rules 1-3 hold before position i; no move starts after that")
-        self.Met = [FALSE]
-        for i in range(1, N + 1):
+        self.Met = []
+        for i in range(0, N + 1):
             self.Met.append(f.AND(K("met", i), [self.GW[i][self.m], self.GH[i][self.k]] + self.Cov[i]))
         for i in range(1, N):
             f.clause([-self.Mv[i], -self.Met[i]])
@@ -730,6 +732,7 @@ class Encoding:
             self.cost_terms.append((pen.empty_waypoint, empty))
         f.sink.comment("creations (rule 5): an object used away from where it is, once per visit")
         carry = p.carry_index
+        self.creations: dict[str, list[int]] = {}
         made: dict[str, list[int]] = {}
         for o in a.objects:
             users = [g for g in a.nonmoves if o in cands[g].physical_args]
@@ -745,6 +748,7 @@ class Encoding:
                 cont = self.upper(K("made-before", i, o), [], [prev, -self.Mv[i]])
                 new = self.lower(K("creates", i, o), [[remote, -cont]])
                 self.cost_terms.append((p.creation_cost(o), new))
+                self.creations.setdefault(o, []).append(new)
                 prev = self.upper(K("made", i, o), [remote, cont])
                 row.append(prev)
             made[o] = row
@@ -757,6 +761,21 @@ class Encoding:
                 else:
                     lit = self.act(i, g)
                 self.cost_terms.append((p.creation_cost(t), lit))
+                self.creations.setdefault(t, []).append(lit)
+
+    def _redundant(self) -> None:
+        """Implied constraints that strengthen propagation and the linear relaxation: every waypoint,
+        hint and detached entity has a matching first-visit action or rejoin move (the replay only
+        repeats first visits), and every object :func:`_creation_lower_bound` proves created is."""
+        f, a, N = self.f, self.a, self.N
+        f.sink.comment("implied: each requirement has a matching first-visit action or rejoin move")
+        groups = list(dict.fromkeys(a.waypoint_matches)) + list(dict.fromkeys(a.hint_matches)) + list(a.detached_matches)
+        for matches in groups:
+            terms = [(1, self.act(i, g)) for i in range(N) for g in sorted(matches)]
+            terms += [(1, rj) for t, rj in self.Rj.items() if a.moves[t] in matches]
+            f.linear(terms, 1, None)
+        for o in a.forced_objects:
+            f.linear([(1, lit) for lit in self.creations.get(o, [])], 1, None)
 
     def _closure(self) -> None:
         f, p, a, N = self.f, self.p, self.a, self.N
@@ -767,6 +786,7 @@ class Encoding:
         self.REJOIN = f.var(K("rejoin"))
         f.exactly_one([self.PATH, self.LASSO, self.REJOIN])
         end_met = self.Met[N]
+        f.implies(self.E[0], self.REJOIN)  # a trace without first visits only rejoins
         if self.relaxed:
             f.clause([self.PATH])
         else:
@@ -904,8 +924,13 @@ class Encoding:
             for n, g in enumerate(C):
                 f.clause([self.E[t], -self.act(t, g), self.FA[t][n]])
         # rejoin: the move right after the first visits
-        for t in range(1, min(length - 1, N) + 1):
-            start = -self.E[N - 1] if t == N else f.AND(K("first-end", t), [self.E[t], -self.E[t - 1]])
+        for t in range(0, min(length - 1, N) + 1):
+            if t == 0:
+                start = self.E[0]
+            elif t == N:
+                start = -self.E[N - 1]
+            else:
+                start = f.AND(K("first-end", t), [self.E[t], -self.E[t - 1]])
             for x, rj in self.Rj.items():
                 f.clause([-rj, -start, self.FA[t][self.col[a.moves[x]]]])
         # lasso: period P = n0 - c
@@ -1034,8 +1059,11 @@ class Driver:
             return self.result(Status.infeasible, None, None, analysis.reason)
         N = analysis.initial_bound()
         while True:
+            t0 = time.perf_counter()
             session = self.factory(self.p, analysis, N, False)
+            t1 = time.perf_counter()
             status, best = session.minimize(session.encoding.objective(), self.remaining())
+            _debug(f"{self.name}: build {1000 * (t1 - t0):.1f}ms solve {1000 * (time.perf_counter() - t1):.1f}ms")
             self.calls += 1
             _debug(f"{self.name}: N={N} {status} cost={best and best.cost} length={best and best.length}")
             if status == "unknown":
@@ -1051,12 +1079,14 @@ class Driver:
             need = analysis.cost_bound(best.cost)
             if need <= N:
                 break
-            N = need
+            N = min(need, 2 * N)  # a cheaper trace at a larger bound may lower the bound again
         enc = session.encoding
         enc.fix_cost_and_length(best.cost, best.length)
         enc.add_lex_phase(best.length)
         for t0, t1 in enc.lex_chunks(best.length):
+            started = time.perf_counter()
             status, better = session.minimize(enc.lex_terms(t0, t1), self.remaining())
+            _debug(f"{self.name}: lex solve {1000 * (time.perf_counter() - started):.1f}ms")
             self.calls += 1
             _debug(f"{self.name}: lex [{t0},{t1}) {status} {better and better.trace}")
             if status not in ("optimal", "feasible") or better is None:

@@ -58,13 +58,14 @@ class CpSatSink(BaseSink):
         self.model.add_linear_constraint(expr, -_INF if lo is None else lo, _INF if hi is None else hi)
 
     def shape(self, rows) -> None:
-        """A move first, then moves and actions, then END to the last position: an automaton."""
+        """A move (or END: no first visit) first, then moves and actions, then END to the last
+        position: an automaton over the positions' kinds."""
         kinds = []
         for i, (_, action, end) in enumerate(rows):
             kind = self.model.new_int_var(0, 2, f"kind[{i}]")  # 0 move, 1 action, 2 END
             self.model.add(kind == self.vars[action] + 2 * self.vars[end])
             kinds.append(kind)
-        self.model.add_automaton(kinds, 0, [1, 2], [(0, 0, 1), (1, 0, 1), (1, 1, 1), (1, 2, 2), (2, 2, 2)])
+        self.model.add_automaton(kinds, 0, [1, 2], [(0, 0, 1), (0, 2, 2), (1, 0, 1), (1, 1, 1), (1, 2, 2), (2, 2, 2)])
 
 
 class CpSatSession:
