@@ -623,7 +623,7 @@ class Encoding:
         loc = p.location_index
         self.loc_reads = {val for g in C for v, val in cands[g].pre if v == loc}
         objects = set(a.objects)
-        places = [t for t in targets if t in objects or t in self.loc_reads]
+        places = [t for t in targets if t in objects or t in self.loc_reads or t == p.start]
         f.sink.comment("visit location At(i, x) (upper): the target of the last move at or before i")
         self.At: list[dict[str, int]] = []
         for i in range(N):
@@ -746,7 +746,10 @@ class Encoding:
                 here = self.At[i].get(o, FALSE)
                 remote = self.lower(K("remote", i, o), [[self.act(i, g), -carried, -here] for g in users])
                 cont = self.upper(K("made-before", i, o), [], [prev, -self.Mv[i]])
-                new = self.lower(K("creates", i, o), [[remote, -cont]])
+                # the first move, to o, made (o, start) already: a later visit of the start shares it
+                first = self.act(0, a.moves[o]) if o in a.moves and p.move_creates(o) else FALSE
+                dup = self.upper(K("made-by-first-move", i, o), [], [self.At[i].get(p.start, FALSE), first])
+                new = self.lower(K("creates", i, o), [[remote, -cont, -dup]])
                 self.cost_terms.append((p.creation_cost(o), new))
                 self.creations.setdefault(o, []).append(new)
                 prev = self.upper(K("made", i, o), [remote, cont])
@@ -976,6 +979,21 @@ class Solution:
     trace: Trace
     cost: int
     length: int
+    prefix: tuple[int, ...] = ()
+    close: int | None = None  # position of the move the lasso closes at
+    rejoin: str | None = None
+
+    def literals(self, enc: "Encoding") -> list[int]:
+        """The literals of ``enc`` that describe this trace (its first visits and closure)."""
+        lits = [enc.act(i, g) for i, g in enumerate(self.prefix[: enc.N])]
+        lits += [enc.act(i, END) for i in range(len(self.prefix), enc.N)]
+        mode = enc.LASSO if self.close is not None else enc.REJOIN if self.rejoin is not None else enc.PATH
+        lits.append(mode)
+        if self.close is not None and self.close < enc.N:
+            lits.append(enc.Cl[self.close])
+        if self.rejoin in enc.Rj:
+            lits.append(enc.Rj[self.rejoin])
+        return lits
 
 
 def decode(enc: Encoding, value: Callable[[int], bool]) -> Solution:
@@ -1002,8 +1020,9 @@ def decode(enc: Encoding, value: Callable[[int], bool]) -> Solution:
     first_visits = sum(cands[g].is_move for g in prefix)
     loop_start = None
     rejoins = False
+    close = target = None
     if val(enc.LASSO):
-        c = next(i for i in range(N) if val(enc.Cl[i]))
+        c = close = next(i for i in range(N) if val(enc.Cl[i]))
         loop_start = sum(cands[g].is_move for g in prefix[:c])
         for row in enc.Inc:
             indices.extend(prefix[i] for i in range(N) if val(row[i]))
@@ -1019,7 +1038,7 @@ def decode(enc: Encoding, value: Callable[[int], bool]) -> Solution:
         actions=tuple(cands[g].action for g in indices), first_visits=first_visits,
         loop_start=loop_start, rejoins=rejoins,
     )
-    return Solution(tuple(indices), trace, cost, length)
+    return Solution(tuple(indices), trace, cost, length, tuple(prefix), close, target)
 
 
 # ---------------------------------------------------------------- driving a solver
@@ -1037,6 +1056,9 @@ class Session(Protocol):
 
     def minimize(self, terms: Sequence[tuple[int, int]], seconds: float) -> tuple[str, Solution | None]:
         """Minimise ``sum(c * lit)``: ("optimal"|"feasible"|"infeasible"|"unknown", best model)."""
+
+    def hint(self, lits: Sequence[int]) -> None:
+        """Literals a good solution makes true (a solver may start its search from them)."""
 
 
 SessionFactory = Callable[[TraceProblem, Analysis, int, bool], Session]
@@ -1058,9 +1080,13 @@ class Driver:
         if analysis.reason:
             return self.result(Status.infeasible, None, None, analysis.reason)
         N = analysis.initial_bound()
+        incumbent: Solution | None = None
         while True:
             t0 = time.perf_counter()
             session = self.factory(self.p, analysis, N, False)
+            if incumbent is not None:  # representable at the larger bound: the optimum is no dearer
+                session.encoding.f.linear(session.encoding.cost_terms, None, incumbent.cost)
+                session.hint(incumbent.literals(session.encoding))
             t1 = time.perf_counter()
             status, best = session.minimize(session.encoding.objective(), self.remaining())
             _debug(f"{self.name}: build {1000 * (t1 - t0):.1f}ms solve {1000 * (time.perf_counter() - t1):.1f}ms")
@@ -1080,9 +1106,11 @@ class Driver:
             if need <= N:
                 break
             N = min(need, 2 * N)  # a cheaper trace at a larger bound may lower the bound again
+            incumbent = best
         enc = session.encoding
         enc.fix_cost_and_length(best.cost, best.length)
         enc.add_lex_phase(best.length)
+        session.hint(best.literals(enc) + [enc.FA[t][enc.col[g]] for t, g in enumerate(best.indices)])
         for t0, t1 in enc.lex_chunks(best.length):
             started = time.perf_counter()
             status, better = session.minimize(enc.lex_terms(t0, t1), self.remaining())

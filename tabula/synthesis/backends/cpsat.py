@@ -106,6 +106,13 @@ class CpSatSession:
         found = name.get(status, "unknown")
         return found, decode(self.encoding, self.value) if self.value else None
 
+    def hint(self, lits) -> None:
+        model = self.sink.model
+        model.clear_hints()
+        for lit in dict.fromkeys(lits):
+            if abs(lit) > 1:
+                model.add_hint(self.sink.vars[abs(lit)], lit > 0)
+
     def model_text(self) -> str:
         """The CP-SAT model with its objective ``cost * M + length``, in protobuf text format."""
         self._objective(self.encoding.objective())

@@ -71,6 +71,9 @@ class Z3Session:
         self._read(model)
         return ("optimal" if answer == z3.sat else "feasible"), decode(self.encoding, self.value)
 
+    def hint(self, lits) -> None:
+        """Z3's optimiser takes no solution hints; the cost bound the driver adds does the work."""
+
     def _read(self, model) -> None:
         truth = {d.name(): z3.is_true(model[d]) for d in model.decls()}
         names = self.sink.symbols

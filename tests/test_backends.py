@@ -1,0 +1,298 @@
+"""The bounded-length backends (CP-SAT, Z3) against the A* reference.
+
+On every reference recording and example, and on generated problems, the three backends agree on
+the status and the optimal cost, and every trace passes the independent checker. CP-SAT and Z3
+return the same trace (both compute the unique lexicographically smallest optimal trace); against
+A* the bounded trace is never worse in (length, order), and on the reference suite it is the same.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+from problems import reference_examples
+from reference_hints import command
+
+from tabula.errors import BackendError
+from tabula.model import (
+    ActionSchema, ActionType, Clause, CommandHint, Hints, Hole, Parameter, ParamRef, Penalties, Region, Speech,
+    World, WorldObject,
+)
+from tabula.model.load import load_domain
+from tabula.sketch import waypoints_from_regions
+from tabula.synthesis import Status, build_problem, evaluate, get_backend
+from tabula.synthesis.backends.astar import AStarBackend
+from tabula.synthesis.backends.bounded import analyse
+
+HOME = load_domain("home")
+BOUNDED = ("cpsat", "z3")
+
+
+def indices(problem, trace):
+    return tuple(problem.by_action[a].index for a in trace.actions)
+
+
+def order_key(problem, result):
+    return (result.cost.total, len(result.trace.actions), indices(problem, result.trace))
+
+
+def solve_all(problem, astar=None):
+    results = {"astar": (astar or AStarBackend(time_limit=20)).solve(problem)}
+    for name in BOUNDED:
+        results[name] = get_backend(name).solve(problem)
+    return results
+
+
+def assert_agree(problem, results, *, same_trace_as_astar=False):
+    """Same status and cost; admissible traces; CP-SAT and Z3 identical; never worse than A*."""
+    ref = results["astar"]
+    cp, z3 = results["cpsat"], results["z3"]
+    assert cp.status == z3.status
+    assert (cp.trace, cp.cost) == (z3.trace, z3.cost)
+    if ref.status is Status.timeout and ref.trace is None:  # A* gave up (see the module docstring)
+        assert cp.status in (Status.infeasible, Status.optimal)
+    else:
+        assert cp.status == ref.status, (cp.reason, ref.reason)
+    if cp.status is Status.infeasible:
+        assert cp.reason and z3.reason
+        return
+    assert cp.status is Status.optimal
+    for name, r in results.items():
+        if r.trace is None:
+            continue
+        report = evaluate(problem, r.trace)
+        assert report.admissible, (name, r.trace, report.violations)
+        assert report.cost == r.cost, name
+    if ref.trace is not None:
+        assert cp.cost.total == ref.cost.total, (str(cp.trace), str(ref.trace))
+        assert order_key(problem, cp) <= order_key(problem, ref), (str(cp.trace), str(ref.trace))
+        if same_trace_as_astar:
+            assert cp.trace == ref.trace
+
+
+# ---------------------------------------------------------------- registry and options
+
+
+@pytest.mark.parametrize("name", BOUNDED)
+def test_backend_is_registered_with_working_defaults(name):
+    backend = get_backend(name)
+    assert backend.name == name
+    assert get_backend(name, time_limit=5.0).time_limit == 5.0
+
+
+@pytest.mark.parametrize("name, package", [("cpsat", "ortools"), ("z3", "z3")])
+def test_missing_solver_is_reported_not_crashed_on(name, package, monkeypatch):
+    module = f"tabula.synthesis.backends.{name}"
+    monkeypatch.delitem(sys.modules, module, raising=False)
+    for loaded in [m for m in sys.modules if m == package or m.startswith(package + ".")]:
+        monkeypatch.delitem(sys.modules, loaded)
+    monkeypatch.setitem(sys.modules, package, None)  # makes "import package" fail as if not installed
+    with pytest.raises(BackendError, match=package):
+        get_backend(name)
+    monkeypatch.undo()
+    importlib.import_module(module)
+
+
+# ---------------------------------------------------------------- the reference suite and examples
+
+
+@pytest.mark.parametrize("example", reference_examples(), ids=lambda e: e.id)
+def test_reference_recordings_agree_with_astar(example):
+    results = solve_all(example.problem)
+    assert results["astar"].status is Status.optimal
+    assert_agree(example.problem, results, same_trace_as_astar=True)
+    assert results["cpsat"].cost.total == example.astar_cost
+
+
+def _example_problems():
+    from conftest import EXAMPLES
+
+    from tabula.errors import LanguageError
+    from tabula.synthesis.backends.export import case_problems
+
+    found = []
+    for path in EXAMPLES:
+        try:
+            problems = case_problems(path)
+        except LanguageError as exc:  # no WordNet data installed
+            pytest.skip(f"language front end unavailable: {exc}")
+        found += [pytest.param(p, id=f"{path.stem}#{k}") for k, p in enumerate(problems)]
+    return found
+
+
+def test_examples_agree_with_astar():
+    for param in _example_problems():
+        (problem,) = param.values
+        assert_agree(problem, solve_all(problem))
+
+
+# ---------------------------------------------------------------- statuses and reasons
+
+
+def home_world(**rooms: tuple[str, ...]) -> World:
+    return World(regions=tuple(Region(name=r.replace("_", " "), objects=tuple(WorldObject(name=o) for o in objs))
+                               for r, objs in rooms.items()))
+
+
+def hints(*commands: CommandHint, detached: tuple[str, ...] = ()) -> Hints:
+    return Hints(clauses=(Clause(text="", kind="command", commands=commands, detached=detached),))
+
+
+@pytest.mark.parametrize("name", BOUNDED)
+def test_hint_matching_no_action_is_infeasible_with_a_reason(name):
+    p = build_problem(HOME, home_world(kitchen=()), waypoints_from_regions(["kitchen", "kitchen"]),
+                      hints(command("put", "unicorn", "cabinets")))
+    result = get_backend(name).solve(p)
+    assert result.status is Status.infeasible
+    assert "core command 1" in result.reason and "put(unicorn, cabinets)" in result.reason
+
+
+@pytest.mark.parametrize("name", BOUNDED)
+def test_unreachable_precondition_is_infeasible_with_a_reason(name):
+    """tell needs the robot at a person; no move target is one (relaxed reachability proves it)."""
+    p = build_problem(HOME, home_world(kitchen=(), garage=()), waypoints_from_regions(["kitchen", "garage"]),
+                      hints(command("tell", "Cinderella")))
+    result = get_backend(name).solve(p)
+    assert result.status is Status.infeasible
+    assert "tell(Cinderella)" in result.reason and "never" in result.reason
+
+
+def _lock_problem():
+    """Reachability passes (lock is enabled somewhere) but no order works: once the robot locks
+    itself in at a waypoint it can no longer travel to the next one; only the full search at the
+    structural bound proves it."""
+    lock = ActionSchema(
+        name="lock", types=(ActionType.command,), params=(Parameter(name="at", category="room"),),
+        preconditions={"currLocation": ParamRef(param="at")}, postconditions={"canTravel": False},
+    )
+    domain = HOME.model_copy(update={"actions": HOME.actions + (lock,)})
+    world = home_world(kitchen=(), garage=(), home_base=())
+    return build_problem(domain, world, waypoints_from_regions(["home base", "kitchen", "garage"]),
+                         hints(command("lock", "kitchen")))
+
+
+@pytest.mark.parametrize("name", BOUNDED)
+def test_infeasibility_found_by_the_search_is_proved_at_the_structural_bound(name):
+    p = _lock_problem()
+    analysis = analyse(p)
+    assert analysis.reason is None
+    result = get_backend(name).solve(p)
+    assert result.status is Status.infeasible
+    assert result.stats.length_bound == analysis.structural_bound
+    assert "waypoint 2 ('garage')" in result.reason
+    assert AStarBackend().solve(p).status is Status.infeasible
+
+
+@pytest.mark.parametrize("name", BOUNDED)
+def test_timeout_is_a_status_with_the_best_trace_if_any(name):
+    example = next(e for e in reference_examples() if e.id.startswith("T29"))
+    result = get_backend(name).solve(example.problem, time_limit=1e-6)
+    assert result.status in (Status.timeout, Status.optimal)
+    if result.status is Status.timeout:
+        assert result.reason
+    if result.trace is not None:
+        assert evaluate(example.problem, result.trace).admissible
+
+
+@pytest.mark.parametrize("name", BOUNDED)
+def test_solving_is_deterministic(name):
+    example = next(e for e in reference_examples() if e.id.startswith("T7_"))
+    first, second = (get_backend(name).solve(example.problem) for _ in range(2))
+    assert (first.status, first.trace, first.cost, first.created) == (second.status, second.trace, second.cost,
+                                                                     second.created)
+    assert first.stats.length_bound == second.stats.length_bound
+
+
+@pytest.mark.parametrize("penalties", [Penalties(empty_waypoint=0), Penalties(new_action=0)], ids=["ew0", "na0"])
+def test_zero_penalties_use_the_structural_bound(penalties):
+    """With free visits or free actions no cost bounds the trace length; the structural bound does."""
+    p = build_problem(HOME, home_world(kitchen=("cabinets",), garage=()),
+                      waypoints_from_regions(["garage", "kitchen", "garage"]),
+                      hints(command("say", Speech(text="hello"))), penalties)
+    analysis = analyse(p)
+    results = solve_all(p)
+    assert_agree(p, results)
+    assert analysis.cost_bound(results["cpsat"].cost.total) == analysis.structural_bound
+    assert results["cpsat"].stats.length_bound == analysis.structural_bound
+
+
+def test_bound_argument_on_a_reference_case():
+    """T1: cost 2 bounds the first visits to 4 positions (each visit costs at least 1, so 5
+    positions cost at least 3), and the optimum is proved at a bound of at least that."""
+    example = next(e for e in reference_examples() if e.id.startswith("T1_"))
+    analysis = analyse(example.problem)
+    assert analysis.lower_bound(5) == 3 and analysis.cost_bound(2) == 4
+    result = get_backend("cpsat").solve(example.problem)
+    assert result.stats.length_bound >= 4
+
+
+# ---------------------------------------------------------------- generated problems
+
+ROOMS = ("kitchen", "garage", "bedroom")
+OBJECTS = ("groceries", "toy", "cabinets", "chest", "person")
+SMALL_HINTS = (
+    command("put", "groceries", Hole(category="container")),
+    command("put", Hole(category="grabbable"), "cabinets"),
+    command("grab", "toy"),
+    command("say", Speech(text="hi")),
+    command("tell", "Cinderella"),
+    CommandHint(alternatives=(command("say", Speech(text="hello")).alternatives[0],
+                              command("tell", "Hamlet").alternatives[0])),
+)
+SMALL_CATALOG = frozenset(ROOMS + OBJECTS + ("countertop", "Cinderella", "Hamlet"))
+
+
+def small_domain():
+    return HOME.model_copy(update={"catalog": tuple(e for e in HOME.catalog if e.name in SMALL_CATALOG)})
+
+
+SMALL_HOME = small_domain()
+
+
+@st.composite
+def small_problems(draw, max_waypoints: int = 3, max_hints: int = 1):
+    rooms = draw(st.lists(st.sampled_from(ROOMS), min_size=2, max_size=3, unique=True))
+    placed = draw(st.lists(st.sampled_from(OBJECTS), max_size=2, unique=True))
+    where = {o: draw(st.sampled_from(rooms)) for o in placed}
+    nested = draw(st.booleans()) and "groceries" not in placed
+    regions = []
+    for r in rooms:
+        objs = [WorldObject(name=o) for o in placed if where[o] == r]
+        if nested and r == rooms[0]:
+            objs.append(WorldObject(name="car", objects=(WorldObject(name="groceries"),)))
+        regions.append(Region(name=r, objects=tuple(objs)))
+    sketch = draw(st.lists(st.sampled_from(rooms), min_size=2, max_size=max_waypoints + 1))
+    chosen = draw(st.lists(st.sampled_from(SMALL_HINTS), max_size=max_hints))
+    detached = draw(st.lists(st.sampled_from(["groceries", "kitchen", "person"]), max_size=1))
+    if draw(st.integers(0, 4)) == 0:
+        pen = Penalties(**{k: draw(st.integers(0 if k.endswith("creation") else 1, 2))
+                           for k in ("creation", "duplicate_creation", "new_action", "empty_waypoint")})
+    else:
+        pen = Penalties()
+    rejoin = tuple(draw(st.lists(st.sampled_from(rooms), max_size=1)))
+    return build_problem(SMALL_HOME, World(regions=tuple(regions)), waypoints_from_regions(sketch),
+                         hints(*chosen, detached=tuple(detached)), pen, rejoin=rejoin)
+
+
+def _check_generated(p):
+    # A* does not prove unreachability up front; on such problems its search may exhaust its limits.
+    results = solve_all(p, AStarBackend(node_limit=20_000, time_limit=5))
+    assert_agree(p, results)
+
+
+@settings(max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems())
+def test_backends_agree_on_generated_problems(p):
+    _check_generated(p)
+
+
+@pytest.mark.slow
+@settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(max_waypoints=4, max_hints=2))
+def test_backends_agree_on_more_generated_problems(p):
+    assume(len(p.move_targets) <= 8)
+    _check_generated(p)

@@ -1,0 +1,283 @@
+"""Exported encodings: SMT-LIB 2 solved by Z3 alone and CP-SAT model files solved by CP-SAT alone
+give the backends' optimum; the variable pool maps keys to variables and back; the export command.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+from problems import reference_examples
+from reference_hints import REFERENCE_HINTS
+
+from tabula.synthesis import get_backend
+from tabula.synthesis.backends.bounded import END, Formula, K, Key, analyse
+from tabula.synthesis.backends.export import cpsat_text, smt2_text
+from tabula.synthesis.backends.smtlib import SmtLibSink
+
+z3 = pytest.importorskip("z3")
+
+REPO = Path(__file__).resolve().parent.parent
+ENCODINGS = REPO / "encodings"
+
+
+def example(prefix: str):
+    return next(e for e in reference_examples() if e.id.startswith(prefix))
+
+
+def z3_optimum(path_or_text: str, *, is_file: bool) -> tuple[str, list[int]]:
+    opt = z3.Optimize()
+    if is_file:
+        opt.from_file(path_or_text)
+    else:
+        opt.from_string(path_or_text)
+    answer = opt.check()
+    if answer != z3.sat:
+        return str(answer), []
+    model = opt.model()
+    return "sat", [model.eval(o).as_long() for o in opt.objectives()]
+
+
+def cpsat_optimum(text: str) -> tuple[str, float | None]:
+    from ortools.sat.python import cp_model
+
+    model = cp_model.CpModel()
+    if hasattr(model.proto, "parse_text_format"):  # OR-Tools >= 9.12: the model is a C++ proto
+        assert model.proto.parse_text_format(text)
+    else:  # pragma: no cover - older OR-Tools: a Python protobuf message
+        from google.protobuf import text_format
+
+        text_format.Parse(text, model.proto)
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = 1
+    status = solver.solve(model)
+    return solver.status_name(status), solver.objective_value if status == cp_model.OPTIMAL else None
+
+
+@pytest.mark.parametrize("case", ["T1_groceries", "T7_hello_then_groceries", "T17_social", "T19_store"])
+def test_exported_smtlib_solved_by_z3_alone_gives_the_optimum(case, tmp_path):
+    e = example(case)
+    result = get_backend("cpsat").solve(e.problem)
+    path = tmp_path / "model.smt2"
+    path.write_text(smt2_text(e.problem, result.stats.length_bound), encoding="utf-8")
+    answer, (cost, length) = z3_optimum(str(path), is_file=True)
+    assert answer == "sat"
+    assert (cost, length) == (result.cost.total, len(result.trace.actions))
+
+
+def test_exported_smtlib_is_standard_smtlib_with_the_optimisation_commands():
+    e = example("T1_")
+    text = smt2_text(e.problem, 4)
+    assert "(minimize cost)" in text and "(minimize length)" in text and "(check-sat)" in text
+    assert "_ pbeq" not in text and "_ at-most" not in text  # no Z3-only operators
+    commands = {m.group(1) for m in re.finditer(r"^\(([^\s)]+)", text, re.M)}
+    assert commands <= {"set-option", "declare-const", "assert", "define-fun", "minimize", "check-sat", "get-objectives"}
+
+
+def test_exported_smtlib_of_an_infeasible_problem_is_unsat():
+    from test_backends import _lock_problem
+
+    p = _lock_problem()
+    answer, _ = z3_optimum(smt2_text(p, analyse(p).structural_bound), is_file=False)
+    assert answer == "unsat"
+
+
+def test_exported_cpsat_model_solved_by_cpsat_alone_gives_the_optimum():
+    pytest.importorskip("ortools")
+    e = example("T1_")
+    result = get_backend("z3").solve(e.problem)
+    N = result.stats.length_bound
+    text = cpsat_text(e.problem, N)
+    multiplier = int(re.search(r"objective = cost \* (\d+) \+ length", text).group(1))
+    status, objective = cpsat_optimum(text)
+    assert status == "OPTIMAL"
+    assert objective == result.cost.total * multiplier + len(result.trace.actions)
+
+
+def test_export_is_deterministic():
+    e = example("T7_")
+    assert smt2_text(e.problem, 6) == smt2_text(e.problem, 6)
+
+
+def test_export_without_a_bound_uses_the_bound_a_solve_settles_on():
+    e = example("T15_")
+    text = smt2_text(e.problem)
+    result = get_backend("z3").solve(e.problem)
+    assert f"first-visit bound N = {result.stats.length_bound};" in text
+    assert f"expected optimum: cost = {result.cost.total}, length = {len(result.trace.actions)}" in text
+
+
+# ---------------------------------------------------------------- committed example encodings
+
+
+def committed(suffix: str) -> list[Path]:
+    return sorted(ENCODINGS.glob(f"*{suffix}"))
+
+
+def expected_optimum(text: str) -> tuple[int, int] | None:
+    found = re.search(r"expected optimum: cost = (\d+), length = (\d+)", text)
+    return (int(found.group(1)), int(found.group(2))) if found else None
+
+
+def test_every_example_recording_has_committed_encodings():
+    from conftest import EXAMPLES
+
+    names = {p.name for p in ENCODINGS.iterdir()} if ENCODINGS.is_dir() else set()
+    for path in EXAMPLES:
+        assert f"{path.stem}-1.smt2" in names and f"{path.stem}-1.cpsat.txt" in names
+    assert (ENCODINGS / "README.md").is_file()
+
+
+@pytest.mark.parametrize("path", committed(".smt2"), ids=lambda p: p.name)
+def test_committed_smtlib_solves_to_its_recorded_optimum(path):
+    text = path.read_text(encoding="utf-8")
+    expected = expected_optimum(text)
+    answer, values = z3_optimum(str(path), is_file=True)
+    assert (answer, tuple(values)) == (("sat", expected) if expected else ("unsat", ()))
+
+
+@pytest.mark.parametrize("path", committed(".cpsat.txt"), ids=lambda p: p.name)
+def test_committed_cpsat_model_solves_to_its_recorded_optimum(path):
+    pytest.importorskip("ortools")
+    text = path.read_text(encoding="utf-8")
+    cost, length = expected_optimum(text)
+    multiplier = int(re.search(r"objective = cost \* (\d+) \+ length", text).group(1))
+    assert cpsat_optimum(text) == ("OPTIMAL", cost * multiplier + length)
+
+
+# ---------------------------------------------------------------- the variable pool
+
+
+def test_pool_maps_keys_to_variables_and_back():
+    sink = SmtLibSink()
+    f = Formula(sink)
+    a, b = f.var(K("act", 0, 3)), f.var(K("act", 0, END))
+    assert a != b and f.var(K("act", 0, 3)) == a
+    assert f.pool.key(a) == Key("act", (0, 3)) and f.pool.key(-b) == Key("act", (0, END))
+    assert f.pool.get(K("act", 1, 3)) is None
+
+
+def test_formula_folds_constants_without_new_variables():
+    from tabula.synthesis.backends.bounded import FALSE, TRUE
+
+    f = Formula(SmtLibSink())
+    x = f.var(K("x"))
+    before = len(f.pool)
+    assert f.AND(K("a"), [x, TRUE]) == x and f.OR(K("o"), [x, FALSE]) == x
+    assert f.AND(K("a2"), [x, FALSE]) == FALSE and f.OR(K("o2"), [x, TRUE]) == TRUE
+    assert f.AND(K("a3"), [x, -x]) == FALSE
+    assert len(f.pool) == before
+
+
+def test_variable_names_are_readable_and_injective():
+    e = example("T1_")
+    text = smt2_text(e.problem, 4)
+    names = re.findall(r"\(declare-const (\|[^|]*\|) Bool\)", text)
+    assert len(names) == len(set(names))
+    assert any("moveTo(garage)" in n for n in names)
+
+
+# ---------------------------------------------------------------- the command
+
+
+def _hints_file(tmp_path, utterance: str) -> Path:
+    path = tmp_path / "hints.json"
+    path.write_text(REFERENCE_HINTS[utterance].model_dump_json(), encoding="utf-8")
+    return path
+
+
+def test_export_command_writes_smtlib_that_z3_solves(run_cli, reference_dir, tmp_path):
+    case = reference_dir / "cases" / "T1_groceries.json"
+    utterance = json.loads(case.read_text(encoding="utf-8"))["nl"][0]
+    out = tmp_path / "t1.smt2"
+    r = run_cli("export-encoding", case, "--to", "smt2", "-o", out, "--hints", _hints_file(tmp_path, utterance))
+    assert r.code == 0, r.err
+    answer, values = z3_optimum(str(out), is_file=True)
+    assert (answer, values) == ("sat", [2, 8])
+
+
+def test_export_command_writes_a_cpsat_model(run_cli, reference_dir, tmp_path):
+    pytest.importorskip("ortools")
+    case = reference_dir / "cases" / "T15_simple_hello.json"
+    utterance = json.loads(case.read_text(encoding="utf-8"))["nl"][0]
+    r = run_cli("export-encoding", case, "--to", "cpsat", "--bound", "3", "--hints", _hints_file(tmp_path, utterance))
+    assert r.code == 0, r.err
+    text = "\n".join(r.out) + "\n"
+    assert "first-visit bound N = 3;" in text
+    assert cpsat_optimum(text)[0] == "OPTIMAL"
+
+
+def test_export_command_reads_the_documented_parse_form_of_hints(run_cli, reference_dir, tmp_path):
+    from tabula.model.load import load_domain
+
+    case = reference_dir / "cases" / "T1_groceries.json"
+    utterance = json.loads(case.read_text(encoding="utf-8"))["nl"][0]
+    path = tmp_path / "parsed.json"
+    path.write_text(json.dumps(REFERENCE_HINTS[utterance].as_json(load_domain("home"))), encoding="utf-8")
+    r = run_cli("export-encoding", case, "--bound", "4", "--hints", path)
+    assert r.code == 0, r.err
+    assert any("hints: put(groceries, _)" in line for line in r.out)
+
+
+@pytest.mark.parametrize("args, field", [
+    (["--recording", "3"], "--recording"),
+    (["--bound", "0"], "--bound"),
+    (["--hints", "missing.json"], "--hints"),
+])
+def test_export_command_bad_input_is_one_clear_line(run_cli, reference_dir, args, field):
+    r = run_cli("export-encoding", reference_dir / "cases" / "T1_groceries.json", *args)
+    assert r.code == 2
+    assert len(r.err) == 1 and field in r.err[0]
+
+
+# ---------------------------------------------------------------- encoded cost of given traces
+
+
+def encoded_cost(problem, trace, N: int):
+    """Solve the CP-SAT model with its first visits fixed to ``trace``'s: the decoded trace and cost."""
+    pytest.importorskip("ortools")
+    from tabula.synthesis.backends.cpsat import CpSatSession
+
+    analysis = analyse(problem)
+    session = CpSatSession(problem, analysis, N, False, workers=1, seed=0)
+    enc = session.encoding
+    prefix = [problem.by_action[a].index for a in trace.actions[: trace.first_visits and None]]
+    firsts, seen = [], set()
+    for g in prefix:
+        c = problem.candidates[g]
+        if c.is_move and (c.action.args[0] in seen or trace.rejoins and g == prefix[-1] and len(firsts) > 0
+                          and c is problem.candidates[prefix[-1]]):
+            break
+        if c.is_move:
+            seen.add(c.action.args[0])
+        firsts.append(g)
+    for i in range(N):
+        enc.f.clause([enc.act(i, firsts[i] if i < len(firsts) else END)])
+    status, solution = session.minimize(enc.objective(), 10)
+    return status, solution
+
+
+def test_a_place_created_by_the_first_move_is_not_created_again_at_the_start():
+    """The first move goes to chest, unknown to the world: it creates (chest, start). A later visit of
+    the start that puts something in the chest uses the same (object, place): one creation."""
+    from tabula.model import Clause, Hints, Region, World, WorldObject
+    from tabula.model import GroundAction as A
+    from tabula.model import Trace
+    from tabula.model.load import load_domain
+    from tabula.sketch import waypoints_from_regions
+    from tabula.synthesis import build_problem, evaluate
+    from reference_hints import command
+
+    world = World(regions=(Region(name="kitchen", objects=(WorldObject(name="toy"),)), Region(name="garage")))
+    hints = Hints(clauses=(Clause(text="", kind="command", commands=(command("put", "toy", "chest"),)),))
+    p = build_problem(load_domain("home"), world, waypoints_from_regions(["kitchen", "garage", "kitchen"]), hints)
+    trace = Trace(actions=(A(action="moveTo", args=("chest",)), A(action="moveTo", args=("garage",)),
+                           A(action="moveTo", args=("kitchen",)), A(action="grab", args=("toy",)),
+                           A(action="put", args=("toy", "chest"))), first_visits=3)
+    report = evaluate(p, trace)
+    assert report.admissible and report.cost.creations == 2
+    status, solution = encoded_cost(p, trace, 5)
+    assert status == "optimal" and solution.trace == trace
+    assert solution.cost == report.cost.total
