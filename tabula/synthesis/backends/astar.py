@@ -109,6 +109,8 @@ class _Search:
         self.remaining_waypoints = [
             tuple(targets[w] for w in dict.fromkeys(problem.waypoints[i:])) for i in range(self.m + 1)
         ]
+        self.targets = targets
+        self._replay_cache: dict[tuple, int] = {}
         self.distinct_remaining = [len(set(problem.waypoints[i:])) for i in range(self.m + 1)]
         self.nested = any(problem.world.is_inside(a, b) for a in names for b in names if a in problem.world)
         self.required = [self._common_preconditions(m) for m in problem.hint_matches]
@@ -368,7 +370,46 @@ class _Search:
         if node.goal:
             return 0
         actions = sum(1 for j in range(node.hk, self.k) if not self.free_hint[j])
-        return (self.m - node.wi) + actions + self.support_lower_bound(node)
+        plain = (self.m - node.wi) + actions + self.support_lower_bound(node)
+        if node.mark is None:
+            return plain
+        return max(plain, self.replay_length_bound(node))
+
+    def replay_length_bound(self, node: Node) -> int:
+        """A marked prefix closes its lasso: a lower bound on the moves and replayed actions still to come.
+
+        The remaining waypoints are matched by new first visits (a prefix of them, one move each) and
+        then by the replay, which runs through the cycle from the marked visit, in order, round after
+        round, replaying every visit's actions. A waypoint no cycle location matches is counted as one
+        move of a new visit, placed where it costs nothing extra (an optimistic choice, so the bound holds).
+        """
+        cycle = tuple((loc, pos) for loc, pos in node.visits[node.mark :])
+        key = (node.wi, node.visited, cycle, len(node.trace))
+        cached = self._replay_cache.get(key)
+        if cached is not None:
+            return cached
+        ends = [pos for _, pos in cycle[1:]] + [len(node.trace)]
+        sizes = [end - pos for (_, pos), end in zip(cycle, ends)]  # the visit's move and its actions
+        locations = [loc for loc, _ in cycle]
+        remaining = self.p.waypoints[node.wi :]
+        best = None
+        for j in range(len(remaining) + 1):
+            if j and self.targets[remaining[j - 1]] <= node.visited:
+                break  # that waypoint has no unvisited place left: a first visit cannot match it
+            length, at, skipped = 0, -1, 0
+            for w in remaining[j:]:
+                targets = self.targets[w]
+                step = next((d for d in range(1, len(locations) + 1) if locations[(at + d) % len(locations)] in targets), None)
+                if step is None:
+                    skipped += 1
+                    continue
+                for d in range(1, step + 1):
+                    length += sizes[(at + d) % len(locations)]
+                at = (at + step) % len(locations)
+            total = j + skipped + length
+            best = total if best is None else min(best, total)
+        self._replay_cache[key] = best or 0
+        return best or 0
 
     def unmatched_hint_lower_bound(self, node: Node) -> int:
         """Size of a set of remaining hints that no trace action matches and that share no candidate."""
