@@ -53,7 +53,8 @@ def assert_agree(problem, results, *, same_trace_as_astar=False):
     cp, z3 = results["cpsat"], results["z3"]
     assert cp.status == z3.status
     assert (cp.trace, cp.cost) == (z3.trace, z3.cost)
-    if ref.status is Status.timeout and ref.trace is None:  # A* gave up (see the module docstring)
+    astar_gave_up = ref.status is Status.timeout  # its limits (generated problems only; see _check_generated)
+    if astar_gave_up:
         assert cp.status in (Status.infeasible, Status.optimal)
     else:
         assert cp.status == ref.status, (cp.reason, ref.reason)
@@ -67,7 +68,9 @@ def assert_agree(problem, results, *, same_trace_as_astar=False):
         report = evaluate(problem, r.trace)
         assert report.admissible, (name, r.trace, report.violations)
         assert report.cost == r.cost, name
-    if ref.trace is not None:
+    if ref.trace is not None and astar_gave_up:
+        assert cp.cost.total <= ref.cost.total
+    elif ref.trace is not None:
         assert cp.cost.total == ref.cost.total, (str(cp.trace), str(ref.trace))
         assert order_key(problem, cp) <= order_key(problem, ref), (str(cp.trace), str(ref.trace))
         if same_trace_as_astar:
@@ -187,6 +190,24 @@ def test_infeasibility_found_by_the_search_is_proved_at_the_structural_bound(nam
     assert AStarBackend().solve(p).status is Status.infeasible
 
 
+def test_nothing_required_is_infeasible_as_in_astar():
+    p = build_problem(HOME, home_world(garage=(), kitchen=()), waypoints_from_regions(["garage"]), Hints(),
+                      rejoin=("kitchen",))
+    results = solve_all(p)
+    assert {r.status for r in results.values()} == {Status.infeasible}
+    assert "nothing to do" in results["cpsat"].reason
+
+
+def test_a_rejoin_may_come_without_first_visits():
+    """The attached recording's only waypoint is a state the program already has: move there, done."""
+    p = build_problem(HOME, home_world(garage=(), hallway=()), waypoints_from_regions(["hallway", "garage"]),
+                      Hints(), rejoin=("garage",))
+    results = solve_all(p)
+    assert_agree(p, results, same_trace_as_astar=True)
+    trace = results["cpsat"].trace
+    assert trace.rejoins and trace.first_visits == 0 and results["cpsat"].cost.total == 0
+
+
 @pytest.mark.parametrize("name", BOUNDED)
 def test_timeout_is_a_status_with_the_best_trace_if_any(name):
     example = next(e for e in reference_examples() if e.id.startswith("T29"))
@@ -279,9 +300,9 @@ def small_problems(draw, max_waypoints: int = 3, max_hints: int = 1):
 
 
 def _check_generated(p):
-    # A* does not prove unreachability up front; on such problems its search may exhaust its limits.
+    # generous limits keep a slow A* run from failing the test; a timeout is still checked for soundness
     results = solve_all(p, AStarBackend(node_limit=20_000, time_limit=5))
-    assert_agree(p, results)
+    assert_agree(p, results, same_trace_as_astar=results["astar"].status is not Status.timeout)
 
 
 @settings(max_examples=200, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])

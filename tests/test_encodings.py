@@ -235,28 +235,17 @@ def test_export_command_bad_input_is_one_clear_line(run_cli, reference_dir, args
 # ---------------------------------------------------------------- encoded cost of given traces
 
 
-def encoded_cost(problem, trace, N: int):
-    """Solve the CP-SAT model with its first visits fixed to ``trace``'s: the decoded trace and cost."""
+def encoded_cost(problem, first_visits, N: int):
+    """Solve the CP-SAT model with its first-visit positions fixed to ``first_visits`` (actions)."""
     pytest.importorskip("ortools")
     from tabula.synthesis.backends.cpsat import CpSatSession
 
-    analysis = analyse(problem)
-    session = CpSatSession(problem, analysis, N, False, workers=1, seed=0)
+    session = CpSatSession(problem, analyse(problem), N, False, workers=1, seed=0)
     enc = session.encoding
-    prefix = [problem.by_action[a].index for a in trace.actions[: trace.first_visits and None]]
-    firsts, seen = [], set()
-    for g in prefix:
-        c = problem.candidates[g]
-        if c.is_move and (c.action.args[0] in seen or trace.rejoins and g == prefix[-1] and len(firsts) > 0
-                          and c is problem.candidates[prefix[-1]]):
-            break
-        if c.is_move:
-            seen.add(c.action.args[0])
-        firsts.append(g)
+    fixed = [problem.by_action[a].index for a in first_visits]
     for i in range(N):
-        enc.f.clause([enc.act(i, firsts[i] if i < len(firsts) else END)])
-    status, solution = session.minimize(enc.objective(), 10)
-    return status, solution
+        enc.f.clause([enc.act(i, fixed[i] if i < len(fixed) else END)])
+    return session.minimize(enc.objective(), 10)
 
 
 def test_a_place_created_by_the_first_move_is_not_created_again_at_the_start():
@@ -278,6 +267,62 @@ def test_a_place_created_by_the_first_move_is_not_created_again_at_the_start():
                            A(action="put", args=("toy", "chest"))), first_visits=3)
     report = evaluate(p, trace)
     assert report.admissible and report.cost.creations == 2
-    status, solution = encoded_cost(p, trace, 5)
+    status, solution = encoded_cost(p, trace.actions, 5)
     assert status == "optimal" and solution.trace == trace
     assert solution.cost == report.cost.total
+
+
+def _forced_prefixes():
+    from hypothesis import strategies as st
+    from test_backends import small_problems
+
+    @st.composite
+    def draw(d):
+        p = d(small_problems())
+        moves = [g for g in p.candidates if g.is_move]
+        others = [g for g in p.candidates if not g.is_move]
+        n = d(st.integers(1, 5))
+        seq = [d(st.sampled_from(moves))]
+        for _ in range(n - 1):
+            seq.append(d(st.sampled_from(others + moves)))
+        return p, tuple(g.action for g in seq)
+
+    return draw()
+
+
+def test_encoded_cost_of_forced_first_visits_is_the_checkers():
+    """Whatever the first visits, the closure the model picks is a real trace, and at the optimum
+    of that restricted model its encoded cost is the checker's (the one-sided literals are exact)."""
+    from hypothesis import HealthCheck, given, settings
+
+    from tabula.synthesis import evaluate
+
+    @settings(max_examples=300, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+    @given(_forced_prefixes())
+    def check(case):
+        p, first = case
+        status, solution = encoded_cost(p, first, len(first) + 1)
+        if status != "optimal":
+            return
+        report = evaluate(p, solution.trace)
+        assert report.admissible, (solution.trace, report.violations)
+        assert report.cost.total == solution.cost, str(solution.trace)
+        assert len(solution.trace.actions) == solution.length
+
+    check()
+
+
+def test_export_of_a_problem_infeasible_before_encoding_has_no_solution():
+    from tabula.model import Clause, Hints
+    from tabula.model.load import load_domain
+    from tabula.sketch import waypoints_from_regions
+    from tabula.synthesis import build_problem
+    from reference_hints import command
+    from test_backends import home_world
+
+    p = build_problem(load_domain("home"), home_world(kitchen=()), waypoints_from_regions(["kitchen", "kitchen"]),
+                      Hints(clauses=(Clause(text="", kind="command", commands=(command("put", "unicorn", "chest"),)),)))
+    assert analyse(p).reason
+    assert z3_optimum(smt2_text(p, 2), is_file=False)[0] == "unsat"
+    pytest.importorskip("ortools")
+    assert cpsat_optimum(cpsat_text(p, 2))[0] == "INFEASIBLE"

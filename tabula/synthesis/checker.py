@@ -74,6 +74,8 @@ def _split(problem: TraceProblem, trace: Trace, report: Report) -> list[_Visit] 
                 report.violations.append(f"action {i + 1}: a move target must be an entity")
                 return None
             existing = trace.rejoins and i == len(trace.actions) - 1
+            if existing and target in seen:
+                report.violations.append(f"the trace rejoins {target!r}, a place it has visited itself")
             visits.append(_Visit(target, a, [], first=target not in seen and not existing, existing=existing))
             seen.add(target)
         else:

@@ -230,13 +230,20 @@ class _Search:
         seen = node.seen
         if node.mark is not None:
             config = (state, wi, hk, det, created)
-            if config in seen:
-                return None  # the visit came back to where it was: those actions can go
+            if config in seen and not self.replay_may_use(node, g):
+                return None  # the visit came back to where it was, and a replay has no use for these actions
             seen = seen | {config}
         return Node(
             trace=node.trace + (g.index,), visits=node.visits, visited=node.visited, state=state, wi=wi, hk=hk,
             det=det, created=created, g=node.g + cost, has_action=True, mark=node.mark, seen=seen,
         )
+
+    def replay_may_use(self, node: Node, g: Grounded) -> bool:
+        """Could one more copy of ``g`` in this visit serve a replay? Only while the visit holds fewer
+        copies than there are remaining hints ``g`` matches (each copy matches one hint)."""
+        useful = sum(1 for j in range(node.hk, self.k) if g.index in self.p.hint_matches[j])
+        copies = node.trace[node.visits[-1][1] :].count(g.index)
+        return copies < useful
 
     def may_match_later(self, g: Grounded, hk: int) -> bool:
         """Could this action match a hint after the next one (in a replay)?"""
@@ -250,9 +257,10 @@ class _Search:
         target = g.action.args[0]
         cost = self.closing_cost(node)
         created = node.created
-        if p.move_creates(target):
+        made = (target, node.location or p.start)
+        if p.move_creates(target) and made not in created:
             cost += p.creation_cost(target)
-            created = created | {(target, node.location or p.start)}
+            created = created | {made}
         wi, hk, det = self.progress(g, node.wi, node.hk, node.det)
         state = p.apply(g, node.state)
         seen = frozenset({(state, wi, hk, det, created)}) if node.mark is not None else frozenset()
@@ -323,16 +331,20 @@ class _Search:
             new_visits -= 1
         if node.visits and not node.has_action:
             new_visits += 1
-        actions = self.unmatched_hint_lower_bound(node) + self.support_lower_bound(node)
+        actions = self.unmatched_hint_lower_bound(node) + self.support_lower_bound(node, replayable=True)
         creations = self.creation_lower_bound(node)
         spread = self.na * actions + self.ew * max(0, new_visits - actions)
         filled = self.na * max(actions, new_visits)
         return min(spread, filled) + creations
 
-    def support_lower_bound(self, node: Node) -> int:
+    def support_lower_bound(self, node: Node, replayable: bool = False) -> int:
         """1 when a remaining hint needs a precondition that only a non-move action outside every
-        remaining hint can establish (putting needs a grab first), else 0."""
+        remaining hint can establish (putting needs a grab first), else 0.
+
+        With ``replayable``, for the cost: a maker in the cycle may come free from a replay."""
         hinted = self.hinted_from[node.hk]
+        if replayable and node.mark is not None:
+            hinted = hinted | set(node.cycle)
         state = node.state
         for j in range(node.hk, self.k):
             for var, value, makers in self.support[j]:
@@ -471,6 +483,9 @@ class _Search:
         for e, matches in zip(p.detached, p.detached_matches):
             if not matches:
                 return f"the entity {e!r} named in the utterance is not an argument of any action the robot can take"
+            if not matches & p.relaxed_applicable:
+                blocked = p.blocked_precondition(p.candidates[min(matches)])
+                return f"the entity {e!r} named in the utterance can never be used: no reachable state has {blocked}"
         return None
 
     def explain(self, node: Node) -> str:

@@ -1,41 +1,43 @@
 """The bounded-length encoding of a trace problem, shared by the CP-SAT and Z3 backends.
 
-One mathematics, written once, emitted to three sinks: CP-SAT (:mod:`.cpsat`), Z3 (:mod:`.z3`)
-and an SMT-LIB 2 text writer (:mod:`.export`). ``encodings/README.md`` states it in full; in short:
+One mathematics, written once into a small pseudo-Boolean language (:class:`Formula`: clauses,
+exactly-one, at-most-one, linear constraints over literals) and emitted to three sinks: CP-SAT
+(:mod:`.cpsat`), Z3 (:mod:`.z3`) and SMT-LIB 2 text (:mod:`.smtlib`, :mod:`.export`).
+``encodings/README.md`` states it in full; in short:
 
-*Variables.* A trace is ``N`` **first-visit positions** followed by a **closure**. Position ``i``
-holds exactly one of the candidate actions or ``END`` (one-hot literals ``Act(i, g)``); after the
-first ``END`` every position is ``END``, and position 0 is a move. The closure is one of three modes:
-``PATH`` (the trace ends after the first visits), ``LASSO`` (a move back to the visit whose move
-stands at position ``c``, literal ``Close(c)``, then the forced replay of positions ``c..n0-1``) or
-``REJOIN`` (a move into a state of an earlier recording, literal ``Rejoin(x)``). The replay is not
-unrolled into new action variables: round ``r`` of the replay re-reads the first-visit positions
-themselves, so only its progress counters are new variables.
+*Variables* live in a typed pool (:class:`Pool`): a :class:`Key` (kind and indices, e.g.
+``act[step, candidate]``) maps to a solver variable and back; :func:`decode` reads a model by key.
+A trace is ``N`` **first-visit positions** (one-hot ``act[i, g]``, ``g`` a candidate or ``END``)
+followed by a **closure**: ``path`` (the trace ends there), ``lasso`` (a move back to the visit
+whose move stands at ``close[c]``, then the forced replay of positions ``c..n0-1``) or ``rejoin``
+(a move into a state of an earlier recording). The replay is not unrolled into action variables:
+replay round ``r`` re-reads the first-visit positions, so only its progress counters are new.
 
-*Constraints.* Robot state (one-hot ``State(i, v, value)``) follows the postconditions and meets
-the preconditions (rule 4); first visits go to distinct places; waypoints and hints are matched
-greedily in order by ladder counters (``W(i) >= j``, ``H(i) >= j``: rules 1, 2), detached entities
-are covered (rule 3); no move starts after every requirement holds, so the trace ends at the first
-visit after which rules 1-3 hold; the replay (rule 6) re-checks the preconditions from the state the
-first visits leave, and it must meet rules 1-2 within ``m + k`` rounds; creations (rule 5) are pairs
-``Created(object, place)``.
+*Constraints.* Robot state follows the postconditions and meets the preconditions (rule 4); first
+visits go to distinct places; waypoints and hints are matched greedily in order by ladder counters
+(rules 1, 2); detached entities are covered (rule 3); no move starts once rules 1-3 hold, so the
+trace ends at the first visit after which they hold; the replay re-checks preconditions from the
+state the first visits leave and must finish within ``max(m, k)`` rounds (rule 6); creations are
+counted once per (object, place) (rule 5); moves go to rule 7's targets by construction.
 
-*Objective.* ``cost * M + length`` (``M`` exceeds every representable length), then, at fixed cost and
-length, the lexicographically smallest trace in candidate order (:meth:`Encoding.add_lex_phase`).
+*Objective.* ``cost * M + length`` (``M`` above every representable length). Then, with cost and
+length fixed, the lexicographically smallest whole trace in candidate order (DESIGN.md's
+tie-breaking, A*'s answer): by lexicographic weights (CP-SAT) or by asking for a smaller trace
+until there is none (Z3's incremental solver).
 
-*The bound.* :class:`Analysis` proves two bounds on the number ``n0`` of first-visit positions:
-``structural_bound`` (any admissible trace can be cut down to one within it without raising its cost,
-so every minimum-cost, fewest-action trace lies within it; this also proves infeasibility) and
-``cost_bound(C)`` (a trace with ``n0`` first-visit positions costs at least ``lower_bound(n0)``).
-:class:`Driver` solves at a bound ``N``, reads the optimum ``C``, and stops once
-``min(structural_bound, cost_bound(C)) <= N``: no trace outside the bound can be cheaper, or as
-cheap and shorter.
+*The bound* (:class:`Analysis`, :class:`Driver`). ``structural_bound``: by a cut lemma every
+minimum-cost, fewest-action trace has at most that many first-visit positions, and any admissible
+trace can be cut down to one within it (so infeasibility there is infeasibility). ``cost_bound(C)``:
+a trace with ``n0`` first-visit positions costs at least ``lower_bound(n0)``, so none with more
+than ``cost_bound(C)`` costs ``C`` or less. The driver solves at ``N``, and stops once
+``min(structural_bound, cost_bound(C)) <= N`` for the optimum ``C`` at ``N``: then no longer
+trace is cheaper, or as cheap and shorter, and only then is the status ``optimal``.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Iterable, Protocol, Sequence
 
 from tabula.errors import SynthesisError
@@ -425,7 +427,11 @@ def _creation_lower_bound(p: TraceProblem, a: Analysis) -> tuple[int, tuple[str,
 
 
 def _precheck(p: TraceProblem, a: Analysis) -> str | None:
-    """Requirements no reachable candidate can meet (sound: the relaxation over-approximates)."""
+    """Requirements no reachable candidate can meet (sound: the relaxation over-approximates), and
+    problems with no requirement at all (as A*: no visit is "the first after which rules 1-3 hold",
+    the start not being a visit; a session rejects such recordings as bad input before that)."""
+    if not (p.waypoints or p.hints or p.detached):
+        return "nothing to do: there is no waypoint, core command or detached entity to meet"
     for j, (hint, full, matches) in enumerate(zip(p.hints, p.hint_matches, a.hint_matches)):
         alts = " or ".join(alt.describe() for alt in hint.alternatives)
         if not full:
@@ -967,6 +973,19 @@ class Encoding:
         for t, g in enumerate(indices, start=t0):
             self.f.clause([self.FA[t][self.col[g]]])
 
+    def add_lex_less(self, trace: Sequence[int]) -> None:
+        """Require a whole trace lexicographically smaller than ``trace`` (candidate indices)."""
+        f = self.f
+        self.lex_rounds = getattr(self, "lex_rounds", 0) + 1
+        r = self.lex_rounds
+        eq = TRUE
+        options = []
+        for t, g in enumerate(trace):
+            smaller = [self.FA[t][n] for n, h in enumerate(self.C) if h < g]
+            options.append(f.AND(K("lex-less", r, t), [eq, f.OR(K("lex-smaller", r, t), smaller)]))
+            eq = f.AND(K("lex-equal", r, t + 1), [eq, self.FA[t][self.col[g]]])
+        f.clause(options)
+
 
 # ---------------------------------------------------------------- decoding
 
@@ -1060,6 +1079,13 @@ class Session(Protocol):
     def hint(self, lits: Sequence[int]) -> None:
         """Literals a good solution makes true (a solver may start its search from them)."""
 
+    lex_by_search: bool
+    """True: tie-break by asking for a lexicographically smaller trace until there is none
+    (:meth:`satisfy`, suits incremental solvers); False: by minimising lexicographic weights."""
+
+    def satisfy(self, seconds: float) -> tuple[str, Solution | None]:
+        """Any model of the constraints so far: ("sat"|"infeasible"|"unknown", model)."""
+
 
 SessionFactory = Callable[[TraceProblem, Analysis, int, bool], Session]
 
@@ -1082,18 +1108,18 @@ class Driver:
         N = analysis.initial_bound()
         incumbent: Solution | None = None
         while True:
-            t0 = time.perf_counter()
+            started = time.perf_counter()
             session = self.factory(self.p, analysis, N, False)
             if incumbent is not None:  # representable at the larger bound: the optimum is no dearer
                 session.encoding.f.linear(session.encoding.cost_terms, None, incumbent.cost)
                 session.hint(incumbent.literals(session.encoding))
-            t1 = time.perf_counter()
             status, best = session.minimize(session.encoding.objective(), self.remaining())
-            _debug(f"{self.name}: build {1000 * (t1 - t0):.1f}ms solve {1000 * (time.perf_counter() - t1):.1f}ms")
             self.calls += 1
-            _debug(f"{self.name}: N={N} {status} cost={best and best.cost} length={best and best.length}")
-            if status == "unknown":
-                return self.result(Status.timeout, None, N, "time limit reached before any trace was found")
+            _debug(f"{self.name}: N={N} {status} cost={best and best.cost} length={best and best.length} "
+                   f"{1000 * (time.perf_counter() - started):.1f}ms")
+            if status == "unknown":  # the trace found at a smaller bound, if any, is the best one
+                return self.result(Status.timeout, incumbent, N, "time limit reached before optimality was proved"
+                                   if incumbent else "time limit reached before any trace was found")
             if status == "feasible":
                 return self.result(Status.timeout, best, N, "time limit reached before optimality was proved")
             if status == "infeasible":
@@ -1111,19 +1137,38 @@ class Driver:
         enc.fix_cost_and_length(best.cost, best.length)
         enc.add_lex_phase(best.length)
         session.hint(best.literals(enc) + [enc.FA[t][enc.col[g]] for t, g in enumerate(best.indices)])
+        if getattr(session, "lex_by_search", False):
+            best = self._lex_by_search(session, best)
+        else:
+            best = self._lex_by_weights(session, best)
+        return self.result(Status.optimal, best, N)
+
+    def _lex_by_weights(self, session: Session, best: Solution) -> Solution:
+        enc = session.encoding
         for t0, t1 in enc.lex_chunks(best.length):
             started = time.perf_counter()
             status, better = session.minimize(enc.lex_terms(t0, t1), self.remaining())
-            _debug(f"{self.name}: lex solve {1000 * (time.perf_counter() - started):.1f}ms")
             self.calls += 1
-            _debug(f"{self.name}: lex [{t0},{t1}) {status} {better and better.trace}")
+            _debug(f"{self.name}: lex [{t0},{t1}) {status} {1000 * (time.perf_counter() - started):.1f}ms")
             if status not in ("optimal", "feasible") or better is None:
                 break  # out of time: the cost is still proved minimal
             best = better
             if status != "optimal":
                 break
             enc.fix_trace(t0, best.indices[t0:t1])
-        return self.result(Status.optimal, best, N)
+        return best
+
+    def _lex_by_search(self, session: Session, best: Solution) -> Solution:
+        enc = session.encoding
+        while True:
+            enc.add_lex_less(best.indices)
+            started = time.perf_counter()
+            status, better = session.satisfy(self.remaining())
+            self.calls += 1
+            _debug(f"{self.name}: lex {status} {1000 * (time.perf_counter() - started):.1f}ms")
+            if status != "sat" or better is None:
+                return best  # none smaller (or out of time: the cost is still proved minimal)
+            best = better
 
     def remaining(self) -> float:
         return max(0.05, self.time_limit - (time.perf_counter() - self.started))
@@ -1166,7 +1211,11 @@ class Driver:
         from tabula.synthesis.checker import evaluate
 
         report = evaluate(self.p, best.trace)
-        if report.violations or report.cost.total != best.cost:
+        if status is not Status.optimal and report.violations:
+            # a model found before the time limit may overstate one-sided literals (the replay
+            # length): it is no answer then; at an optimum the encoding is exact
+            return SynthesisResult(status=status, reason=reason, stats=stats)
+        if report.violations or report.cost.total > best.cost or (status is Status.optimal and report.cost.total != best.cost):
             raise SynthesisError(
                 f"{self.name}: the decoded trace {best.trace} disagrees with the checker "
                 f"(encoded cost {best.cost}, checked {report.cost.total}): {report.violations}"
@@ -1198,10 +1247,3 @@ class BoundedBackend:
 
     def solve(self, problem: TraceProblem, *, time_limit: float | None = None) -> SynthesisResult:
         return Driver(problem, self.session, self.name, time_limit or self.time_limit).run()
-
-    def encode(self, problem: TraceProblem, N: int | None = None) -> Session:
-        """A session holding the model at bound ``N`` (default: the bound a solve settles on)."""
-        analysis = analyse(problem)
-        if N is None:
-            N = self.solve(problem).stats.length_bound or analysis.initial_bound()
-        return self.session(problem, analysis, N, False)

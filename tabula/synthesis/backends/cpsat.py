@@ -1,15 +1,15 @@
 """CP-SAT backend: the bounded encoding of :mod:`.bounded` solved by OR-Tools CP-SAT.
 
-The pseudo-Boolean model maps onto CP-SAT's own constraints: one-hot rows and the distinct
-first visits are ``AddExactlyOne`` / ``AddAtMostOne``; definitions ``z <-> AND/OR`` and the
-ladder counters are ``AddBoolOr`` clauses; sums that tie literals together (``move(i)`` as the sum
-of the move literals, one closure position per lasso, the fixed cost and length of the
-tie-breaking phase) are linear constraints; the shape of a trace (a move first, then moves and
-actions, then END forever) is an ``AddAutomaton`` over each position's kind. The objective
-``cost * M + length`` is minimised exactly; the tie-breaking phase re-solves the same model
-with a "lexicographically smaller than the incumbent" constraint until it is infeasible.
+The pseudo-Boolean model maps onto CP-SAT's own constraints: one-hot rows and the distinct first
+visits are ``AddExactlyOne`` / ``AddAtMostOne``; definitions and ladder counters are
+``AddBoolOr`` clauses; sums that tie literals together (``move(i)`` as the sum of the move
+literals, one closure position per lasso, the cost bound of an incumbent, the fixed cost and length
+of the tie-breaking phase) are linear constraints; the shape of a trace (a move first, then moves
+and actions, then END to the last position) is an ``AddAutomaton`` over each position's kind. The
+objective ``cost * M + length`` is minimised exactly; the tie-breaking phase minimises
+lexicographic weights over the whole trace in the same model (with the optimum as a solution hint).
 
-Deterministic: one worker, ``random_seed = 0``, and the answer is the unique lexicographically
+Deterministic: one worker, ``random_seed = 0``; and the answer is the unique lexicographically
 smallest optimal trace anyway.
 """
 
@@ -71,6 +71,8 @@ class CpSatSink(BaseSink):
 class CpSatSession:
     """One CP-SAT model of one problem at one bound."""
 
+    lex_by_search = False  # one optimisation over lexicographic weights proves the order directly
+
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
                  workers: int, seed: int) -> None:
         self.sink = CpSatSink()
@@ -105,6 +107,13 @@ class CpSatSession:
         name = {cp_model.OPTIMAL: "optimal", cp_model.FEASIBLE: "feasible", cp_model.INFEASIBLE: "infeasible"}
         found = name.get(status, "unknown")
         return found, decode(self.encoding, self.value) if self.value else None
+
+    def satisfy(self, seconds: float) -> tuple[str, Solution | None]:
+        self.sink.model.clear_objective()
+        status = self._solve(seconds)
+        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            return "sat", decode(self.encoding, self.value)
+        return ("infeasible" if status == cp_model.INFEASIBLE else "unknown"), None
 
     def hint(self, lits) -> None:
         model = self.sink.model

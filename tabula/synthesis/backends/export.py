@@ -49,7 +49,7 @@ def settled_bound(problem: TraceProblem, prefer: str = "cpsat") -> tuple[int, in
     raise last  # type: ignore[misc]
 
 
-def _header(problem: TraceProblem, analysis: Analysis, N: int, title: str, cost, length, comment: str) -> list[str]:
+def _header(problem: TraceProblem, analysis: Analysis, N: int, title: str, expected, comment: str) -> list[str]:
     p = problem
     lines = [
         f"{title}",
@@ -59,11 +59,18 @@ def _header(problem: TraceProblem, analysis: Analysis, N: int, title: str, cost,
         f"penalties: new_action={p.penalties.new_action} empty_waypoint={p.penalties.empty_waypoint} "
         f"creation={p.penalties.creation} duplicate_creation={p.penalties.duplicate_creation}",
         f"first-visit bound N = {N}; replay rounds R = {analysis.rounds}; structural bound {analysis.structural_bound}",
-        f"expected optimum: cost = {cost}, length = {length}" if cost is not None else "expected: unsat",
+        _expectation(expected),
         "candidates (g: action), in tie-breaking order:",
     ]
     lines += [f"  {g}: {p.candidates[g].action}" for g in analysis.reachable]
     return [f"{comment} {line}" if line else comment for line in lines]
+
+
+def _expectation(expected) -> str:
+    if expected is None:
+        return "expected optimum: not computed (the bound was given)"
+    cost, length = expected
+    return f"expected optimum: cost = {cost}, length = {length}" if cost is not None else "expected: unsat"
 
 
 def smt2_text(problem: TraceProblem, N: int | None = None, *, title: str = "", expected=None) -> str:
@@ -71,14 +78,13 @@ def smt2_text(problem: TraceProblem, N: int | None = None, *, title: str = "", e
     analysis = analyse(problem)
     if N is None:
         N, cost, length = settled_bound(problem, "z3")
-    else:
-        cost, length = expected or (None, None)
+        expected = (cost, length)
     sink = SmtLibSink()
     if analysis.reason:
         body = f"; infeasible before encoding: {analysis.reason}\n(assert false)\n(check-sat)\n"
-        return "\n".join(_header(problem, analysis, N, title, None, None, ";")) + "\n" + body
+        return "\n".join(_header(problem, analysis, N, title, (None, None), ";")) + "\n" + body
     enc = Encoding(problem, analysis, N, Formula(sink, problem))
-    lines = _header(problem, analysis, N, title, cost, length, ";")
+    lines = _header(problem, analysis, N, title, expected, ";")
     lines += ["(set-option :produce-models true)", sink.text().rstrip("\n")]
     lines += [
         "; objective: cost (penalties of first visits), then length (actions of the whole trace)",
@@ -99,11 +105,16 @@ def cpsat_text(problem: TraceProblem, N: int | None = None, *, title: str = "", 
     analysis = analyse(problem)
     if N is None:
         N, cost, length = settled_bound(problem, "cpsat")
-    else:
-        cost, length = expected or (None, None)
-    header = _header(problem, analysis, N, title, cost, length, "#")
-    if analysis.reason:
-        return "\n".join(header) + f"\n# infeasible before encoding: {analysis.reason}\n"
+        expected = (cost, length)
+    header = _header(problem, analysis, N, title, expected if not analysis.reason else (None, None), "#")
+    if analysis.reason:  # a model without solutions, so that a solver reading the file agrees
+        from ortools.sat.python import cp_model
+
+        model = cp_model.CpModel()
+        x = model.new_bool_var("infeasible")
+        model.add_bool_or([x])
+        model.add_bool_or([~x])
+        return "\n".join(header) + f"\n# infeasible before encoding: {analysis.reason}\n" + str(model.proto)
     session = CpSatSession(problem, analysis, N, False, workers=1, seed=0)
     M = session.encoding.max_length + 1
     header.append(f"# objective = cost * {M} + length")

@@ -1,16 +1,18 @@
 """Z3 backend: the bounded encoding of :mod:`.bounded` solved by Z3.
 
 The pseudo-Boolean model is handed to Z3 as SMT-LIB 2 text in Z3's dialect (:mod:`.smtlib`:
-clauses, ``(_ pbeq ...)`` one-hot rows and linear equalities, ``(_ at-most 1 ...)`` for distinct
-first visits) and parsed by Z3 itself, which is an order of magnitude faster than building the
-same terms through the Python API. Each objective is one ``z3.Optimize`` call on weighted soft
-constraints (a term ``c * x`` is the soft clause ``not x`` of weight ``c``): Z3's MaxSAT engine
-proves the optimum itself, which is why this backend does not iterate a bound on the cost.
+clauses, ``(_ pbeq ...)`` for one-hot rows and linear equalities, ``(_ at-most 1 ...)`` for distinct
+first visits) and parsed by Z3 itself, an order of magnitude faster than building the same terms
+through the Python API. The optimum is one ``z3.Optimize`` call over weighted soft constraints (a
+term ``c * x`` is the soft clause ``not x`` of weight ``c``): Z3's MaxSAT engine (MaxRes) proves
+the lower bound itself, which measured faster than iterating a bound on the cost or ``minimize``.
+The tie-breaking phase asks one incremental ``QF_FD`` solver (only new constraints are parsed) for
+a lexicographically smaller trace until it answers ``unsat``.
 
-Variables are read back through the pool: every variable's symbol is derived from its key when it
-is declared, and the model's values are looked up by that symbol (never parsed back into a key).
+Variables are read back through the pool: each variable's symbol is derived from its key when it
+is declared, and a model's values are looked up by that symbol (never parsed back into a key).
 
-Deterministic: ``random_seed = 0``, and the answer is the unique lexicographically smallest
+Deterministic: ``random_seed = 0``; and the answer is the unique lexicographically smallest
 optimal trace anyway.
 """
 
@@ -28,6 +30,8 @@ __all__ = ["Z3Backend", "Z3Session"]
 class Z3Session:
     """One Z3 model of one problem at one bound (kept as SMT-LIB text; each solve parses it)."""
 
+    lex_by_search = True  # an incremental solver answers "anything smaller?" faster than Optimize
+
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
                  seed: int, engine: str) -> None:
         self.sink = SmtLibSink(dialect="z3")
@@ -36,6 +40,8 @@ class Z3Session:
         self.seed = seed
         self.engine = engine
         self.value = None
+        self.solver: z3.Solver | None = None
+        self.sent = (0, 0)  # declarations and assertions the incremental solver has
 
     def soft(self, terms) -> str:
         """``minimize sum(c * x)`` as weighted soft clauses (the constant part dropped)."""
@@ -71,13 +77,37 @@ class Z3Session:
         self._read(model)
         return ("optimal" if answer == z3.sat else "feasible"), decode(self.encoding, self.value)
 
+    def satisfy(self, seconds: float) -> tuple[str, Solution | None]:
+        """Check the constraints so far with one incremental solver (only new text is parsed)."""
+        if self.solver is None:
+            self.solver = z3.SolverFor("QF_FD")  # Booleans and pseudo-Boolean constraints: the SAT core
+            self.solver.set("random_seed", self.seed)
+        self.solver.set("timeout", max(1, int(seconds * 1000)))
+        decls, body = self.sink.decls, self.sink.body
+        d0, b0 = self.sent
+        self.solver.from_string("\n".join(decls[d0:] + body[b0:]))
+        self.sent = (len(decls), len(body))
+        answer = self.solver.check()
+        if answer == z3.sat:
+            self._read(self.solver.model())
+            return "sat", decode(self.encoding, self.value)
+        self.value = None
+        return ("infeasible" if answer == z3.unsat else "unknown"), None
+
     def hint(self, lits) -> None:
         """Z3's optimiser takes no solution hints; the cost bound the driver adds does the work."""
 
     def _read(self, model) -> None:
         truth = {d.name(): z3.is_true(model[d]) for d in model.decls()}
         names = self.sink.symbols
-        self.value = lambda var: truth.get(names[var], False)
+
+        def value(var: int) -> bool:
+            name = names[var]
+            if name not in truth:  # not in the model: ask it (eliminated variables, don't-cares)
+                truth[name] = z3.is_true(model.eval(z3.Bool(name), model_completion=True))
+            return truth[name]
+
+        self.value = value
 
 
 class Z3Backend(BoundedBackend):
