@@ -194,7 +194,7 @@ class _Search:
             child = self.move(node, g)
             yield from self.with_goal(child)
             if node.mark is None:
-                config = (child.state, child.wi, child.hk, child.det, child.created)
+                config = (child.state, child.wi, child.hk, child.det, child.created, False)
                 yield Node(**{**_fields(child), "mark": len(child.visits) - 1, "seen": frozenset({config})})
 
     def with_goal(self, child: Node):
@@ -229,7 +229,7 @@ class _Search:
         created = node.created | frozenset(new) if new else node.created
         seen = node.seen
         if node.mark is not None:
-            config = (state, wi, hk, det, created)
+            config = (state, wi, hk, det, created, True)
             if config in seen and not self.replay_may_use(node, g):
                 return None  # the visit came back to where it was, and a replay has no use for these actions
             seen = seen | {config}
@@ -263,7 +263,7 @@ class _Search:
             created = created | {made}
         wi, hk, det = self.progress(g, node.wi, node.hk, node.det)
         state = p.apply(g, node.state)
-        seen = frozenset({(state, wi, hk, det, created)}) if node.mark is not None else frozenset()
+        seen = frozenset({(state, wi, hk, det, created, False)}) if node.mark is not None else frozenset()
         return Node(
             trace=node.trace + (g.index,), visits=node.visits + ((target, len(node.trace)),),
             visited=node.visited | {target}, state=state, wi=wi, hk=hk, det=det, created=created,
