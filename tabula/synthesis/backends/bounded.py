@@ -332,20 +332,7 @@ def analyse(problem: TraceProblem) -> Analysis:
     """Reachability (delete relaxation), value domains, prechecks and the structural bound."""
     p = problem
     init = p.initial_state
-    facts = {(v, val) for v, val in enumerate(init) if val is not None}
-    undefined = {v for v, val in enumerate(init) if val is None}
-    reach: set[int] = set()
-    changed = True
-    while changed:
-        changed = False
-        for g in p.candidates:
-            if g.index in reach:
-                continue
-            if all(v in undefined or (v, val) in facts for v, val in g.pre):
-                reach.add(g.index)
-                changed = True
-                for v, val in g.post:
-                    facts.add((v, val))
+    reach = set(p.relaxed_applicable)  # the delete relaxation, shared with A*
     reachable = tuple(sorted(reach))
     cands = p.candidates
     moves = {cands[i].action.args[0]: i for i in reachable if cands[i].is_move}
