@@ -190,16 +190,26 @@ class Formula:
     def implies(self, a: int, b: int) -> None:
         self.clause([-a, b])
 
-    def exactly_one(self, lits: Iterable[int]) -> None:
+    def _settle(self, lits: Iterable[int]) -> list[int] | None:
+        """The non-constant literals of a cardinality constraint, or None when a TRUE among them settles
+        it (the others are then made false; two TRUEs conflict)."""
         lits = [lit for lit in lits if lit != FALSE]
-        trues = [lit for lit in lits if lit == TRUE]
+        trues = sum(1 for lit in lits if lit == TRUE)
         rest = [lit for lit in lits if lit != TRUE]
-        if len(trues) > 1:
+        if trues > 1:
             self.clause([])
-        elif trues:
+            return None
+        if trues:
             for lit in rest:
                 self.clause([-lit])
-        elif not rest:
+            return None
+        return rest
+
+    def exactly_one(self, lits: Iterable[int]) -> None:
+        rest = self._settle(lits)
+        if rest is None:
+            return
+        if not rest:
             self.clause([])
         elif len(rest) == 1:
             self.clause(rest)
@@ -207,15 +217,8 @@ class Formula:
             self.sink.exactly_one(rest)
 
     def at_most_one(self, lits: Iterable[int]) -> None:
-        lits = [lit for lit in lits if lit != FALSE]
-        trues = [lit for lit in lits if lit == TRUE]
-        rest = [lit for lit in lits if lit != TRUE]
-        if len(trues) > 1:
-            self.clause([])
-        elif trues:
-            for lit in rest:
-                self.clause([-lit])
-        elif len(rest) > 1:
+        rest = self._settle(lits)
+        if rest is not None and len(rest) > 1:
             self.sink.at_most_one(rest)
 
     def linear(self, terms: Iterable[tuple[int, int]], lo: int | None = None, hi: int | None = None) -> None:
