@@ -906,8 +906,10 @@ def case_scene(case, occupancy=None, *, session=None, program=None, note: str | 
                 row(f"at {where}: {acts}", x=indent + 30)
             if part.loop_to:
                 row(f"then repeat from {at(part.loop_to)}", bold=True)
-            elif part.rejoins:
-                row(f"then continue at {at(part.rejoins)}", bold=True)
+            elif part.rejoins or part.returns_to:
+                row(f"then continue at {at(part.rejoins or part.returns_to)}", bold=True)
+            elif part.visits and any(t.source == part.visits[-1] for t in program.transitions):
+                row("then wait for a branch below", bold=True)
             else:
                 row("then stop", bold=True)
         elif outcome is not None and not outcome.ok:
