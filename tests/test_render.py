@@ -91,7 +91,8 @@ def test_panel_reads_the_program_out(spill_svg):
     assert "Recording 2: a branch at step 3 (beverages_section)" in panel
     assert "when someone approaches at step 3 (beverages_section):" in panel
     assert any(line.startswith("when it hears “go home”") for line in panel)
-    assert panel.count("then stop") == 3
+    assert [line for line in panel if line.startswith("then ")] == [
+        "then wait for a branch below", "then continue at step 3 (beverages_section)", "then stop"]
 
 
 def test_map_is_embedded_as_a_png(spill_svg):
