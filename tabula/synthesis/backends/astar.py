@@ -37,7 +37,7 @@ from tabula.model.trace import Trace
 from tabula.synthesis.problem import Grounded, State, TraceProblem
 from tabula.synthesis.result import Cost, Stats, Status, SynthesisResult
 
-__all__ = ["AStarBackend", "heuristic"]
+__all__ = ["AStarBackend"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -531,11 +531,6 @@ def decode(problem: TraceProblem, node: Node) -> Trace:
         loop_start=node.loop_start,
         rejoins=node.rejoins,
     )
-
-
-def heuristic(problem: TraceProblem, node: Node) -> int:
-    """The admissible heuristic of a node (exposed for tests)."""
-    return _Search(problem, 1, 1.0).heuristic(node)
 
 
 class AStarBackend:
