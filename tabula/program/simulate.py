@@ -81,7 +81,11 @@ def failed_preconditions(domain: Domain, action: GroundAction, state: RobotState
 def apply_action(domain: Domain, action: GroundAction, state: RobotState) -> RobotState:
     """The state after ``action``: its postconditions overwrite the variables they name."""
     schema = domain.action(action.action)
-    post = _bind(domain, action.action, action.args, schema.postconditions)
+    return _overwrite(state, _bind(domain, action.action, action.args, schema.postconditions))
+
+
+def _overwrite(state: RobotState, post) -> RobotState:
+    """``state`` with the bound postconditions ``(variable index, value)`` written over it."""
     if not post:
         return state
     new = list(state)
@@ -94,13 +98,7 @@ def apply_event(domain: Domain, event: ActionCall, state: RobotState) -> RobotSt
     """The state after an event: the trigger's postconditions, if the domain gives it any."""
     if event.action not in domain.actions_by_name:
         return state
-    post = _bind(domain, event.action, event.args, domain.action(event.action).postconditions)
-    if not post:
-        return state
-    new = list(state)
-    for i, value in post:
-        new[i] = value
-    return tuple(new)
+    return _overwrite(state, _bind(domain, event.action, event.args, domain.action(event.action).postconditions))
 
 
 def show_value(value: bool | str | None) -> str:
