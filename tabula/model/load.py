@@ -19,6 +19,7 @@ from typing import Any, Callable, TypeVar
 from pydantic import BaseModel, ValidationError
 
 from tabula.errors import CaseFormatError, DomainError, InputError, SketchError, WorldError
+from tabula.files import CASE_FILE_LIMIT, read_text
 from tabula.model.case import Case, MapRef, Penalties, PolylineSketch, Recording, RegionSketch, SketchPoint
 from tabula.model.domain import Domain
 from tabula.model.world import Region, World, WorldObject
@@ -63,13 +64,7 @@ def _object_pairs(pairs: list[tuple[str, Any]]) -> _Object:
 
 def read_json(path: str | Path, field: str = "file") -> Any:
     """Parse a JSON file; a missing file or bad JSON is an InputError with line and column."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(field, str(path), "no such file") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
-        raise InputError(field, str(path), f"cannot read: {exc.__class__.__name__}") from None
+    text = read_text(path, field, limit=CASE_FILE_LIMIT)
     return parse_json_text(text, str(path), field)
 
 

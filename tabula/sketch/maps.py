@@ -36,6 +36,8 @@ from pathlib import Path
 from typing import Any, Literal
 
 from tabula.errors import InputError
+from tabula.files import MAP_IMAGE_LIMIT, MAP_YAML_LIMIT, read_bytes, read_text
+from tabula.files import write_bytes_atomic as _write_bytes_atomic
 
 __all__ = [
     "MapError",
@@ -183,13 +185,7 @@ def _classify(v: int, negate: bool, occupied: float, free: float) -> Occupancy:
 
 def read_pgm(path: str | Path, field: str = "map.image") -> tuple[int, int, bytes]:
     """``(width, height, pixels)`` of a PGM file (``P5`` binary or ``P2`` plain), values scaled to 0..255."""
-    p = Path(path)
-    try:
-        data = p.read_bytes()
-    except FileNotFoundError:
-        raise MapError(field, str(path), "no such map image") from None
-    except (IsADirectoryError, PermissionError) as exc:
-        raise MapError(field, str(path), f"cannot read the map image: {exc.__class__.__name__}") from None
+    data = read_bytes(path, field, limit=MAP_IMAGE_LIMIT, what="map image", error=MapError)
     return parse_pgm(data, str(path), field)
 
 
@@ -289,12 +285,7 @@ def _number(data: dict, key: str, source: str, default: float | None = None) -> 
 def load_map(yaml_path: str | Path) -> OccupancyMap:
     """A map from its YAML file; the image path in it is relative to the YAML file."""
     p = Path(yaml_path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise MapError("map", str(yaml_path), "no such map file") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as exc:
-        raise MapError("map", str(yaml_path), f"cannot read: {exc.__class__.__name__}") from None
+    text = read_text(p, "map", limit=MAP_YAML_LIMIT, what="map file", error=MapError)
     data = parse_map_yaml(text, p.name)
     image = data.get("image")
     if not isinstance(image, str) or not image:
@@ -368,16 +359,5 @@ def encode_png(width: int, height: int, rows: list[bytes], *, channels: int = 1,
 
 
 def write_bytes_atomic(data: bytes, output: str | Path) -> None:
-    """Write ``data`` to ``output`` whole or not at all (temporary file in the same folder, then rename)."""
-    target = Path(output)
-    directory = target.parent if str(target.parent) else Path(".")
-    mode = target.stat().st_mode & 0o777 if target.is_file() else 0o644  # mkstemp would leave 0600
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{target.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.chmod(tmp, mode)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    """Write ``data`` to ``output`` whole or not at all (see :func:`tabula.files.write_bytes_atomic`)."""
+    _write_bytes_atomic(data, output, "output")
