@@ -1,25 +1,37 @@
-"""Benchmarks: the same trace problems solved by several backends, side by side.
+"""Trace problems of case files as a session builds them, and benchmarks over them.
 
-:func:`case_problems` turns case files into their recordings' problems (built as a session
-builds them); :func:`ladder` generates scaling problems (more regions, more core commands, with
-and without a loop); :func:`run` times every backend on every problem and says whether they
-agree on status and cost. Times are medians over ``repeat`` runs in this one process.
+:func:`recording_problems` and :func:`recording_problem` give a case's recordings' problems (later
+recordings in the world the earlier ones left; the latter with hints from a file,
+:func:`read_hints`), for exported encodings and their regeneration. :func:`case_problems` names
+them as benchmark jobs; :func:`ladder` generates scaling problems (more regions, more core
+commands, with and without a loop); :func:`run` times every backend on every problem and says
+whether they agree on status and cost. Times are medians over ``repeat`` runs in this one process.
 """
 
 from __future__ import annotations
 
+import itertools
 import statistics
 import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable
 
-from tabula.model import ActionCall, Clause, CommandHint, Hints, Hole, Region, Speech, World, WorldObject
-from tabula.model.load import load_case, load_domain
+from pydantic import ValidationError
+
+from tabula.errors import InputError
+from tabula.model import (
+    ActionCall, Case, Clause, CommandHint, Domain, Hints, Hole, Region, Speech, World, WorldObject,
+)
+from tabula.model.load import load_case, load_domain, read_json
+from tabula.session import Outcome, Session
 from tabula.sketch import waypoints_from_regions
 from tabula.synthesis import Status, TraceProblem, build_problem, get_backend
 
-__all__ = ["Job", "Row", "case_problems", "ladder", "ladder_problem", "run"]
+__all__ = [
+    "Job", "Row", "case_problems", "ladder", "ladder_problem", "read_hints", "recording_problem",
+    "recording_problems", "run",
+]
 
 
 @dataclass(frozen=True)
@@ -42,18 +54,71 @@ class Row:
     agree: bool = True
 
 
+def _outcomes(path: str | Path) -> tuple[Case, tuple[Outcome, ...]]:
+    case = load_case(path)
+    return case, Session.from_case(case).outcomes
+
+
+def recording_problems(path: str | Path) -> list[TraceProblem]:
+    """Every recording's problem of a case, as a session builds them (language front end hints)."""
+    return [o.problem for o in _outcomes(path)[1]]
+
+
 def case_problems(paths: Iterable[str | Path]) -> list[Job]:
     """Every recording's problem of every case (later recordings in the world the earlier ones left)."""
-    from tabula.session import Session
-
     jobs = []
     for path in paths:
-        case = load_case(path)
-        session = Session.from_case(case)
-        for o in session.outcomes:
+        case, outcomes = _outcomes(path)
+        for o in outcomes:
             suffix = f"#{o.index}" if len(case.recordings) > 1 else ""
             jobs.append(Job(f"{case.name}{suffix}", o.problem))
     return jobs
+
+
+class _HintsFor:
+    """A hint source: ``hints`` for the recording at ``index``, the language front end's parse for the
+    others. A session asks once per recording, in order, so the ``index``-th request is that one."""
+
+    def __init__(self, index: int, hints: Hints) -> None:
+        self.index = index
+        self.hints = hints
+        self._requests = itertools.count()
+
+    def __call__(self, utterance: str, domain: Domain, world: World) -> Hints:
+        if next(self._requests) == self.index:
+            return self.hints
+        from tabula.language import parse_utterance  # here: only a parse needs nltk and WordNet
+
+        return parse_utterance(utterance, domain, world)
+
+
+def recording_problem(case: Case, index: int, hints: Hints | None = None, base_dir: str | Path | None = None) -> TraceProblem:
+    """The trace problem of recording ``index`` as a session builds it (earlier recordings solved
+    first: their world changes and states count), with ``hints`` replacing its parsed hints."""
+    if not 0 <= index < len(case.recordings):
+        raise InputError("--recording", index + 1, f"the case has {len(case.recordings)} recording(s)")
+    earlier = case.model_copy(update={"recordings": case.recordings[: index + 1]})
+    options = {"hints": _HintsFor(index, hints)} if hints is not None else {}
+    session = Session.from_case(earlier, base_dir, **options)
+    if len(session.outcomes) <= index:
+        failed = session.failed
+        raise InputError("--recording", index + 1, f"recording {failed.index + 1} before it has no admissible "
+                         f"trace ({failed.result.reason})")
+    return session.outcomes[index].problem
+
+
+def read_hints(path: str | Path, domain: Domain, field: str = "--hints") -> Hints:
+    """Hints from a JSON file: the output of ``tabula parse --format json`` (arguments by parameter
+    name, read with ``domain``) or a serialized :class:`~tabula.model.Hints`."""
+    data = read_json(path, field)
+    if not isinstance(data, dict) or not isinstance(data.get("clauses"), list):
+        raise InputError(field, str(path), "expected a JSON object with a list of clauses")
+    try:
+        return Hints.model_validate(data, context={"domain": domain})
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        where = field + "".join(f"[{part}]" if isinstance(part, int) else f".{part}" for part in first["loc"])
+        raise InputError(where, first.get("input"), first["msg"]) from None
 
 
 ITEMS = ("groceries", "toy", "groceries_cold")

@@ -26,7 +26,7 @@ from tabula.model.load import load_domain
 from tabula.sketch import waypoints_from_regions
 from tabula.synthesis import Status, build_problem, evaluate, get_backend
 from tabula.synthesis.backends.astar import AStarBackend
-from tabula.synthesis.backends.bounded import analyse
+from tabula.synthesis.bounded.analysis import analyse
 
 HOME = load_domain("home")
 BOUNDED = ("cpsat", "z3")
@@ -115,7 +115,7 @@ def _example_problems():
     from conftest import EXAMPLES
 
     from tabula.errors import LanguageError
-    from tabula.synthesis.backends.export import case_problems
+    from tabula.bench import recording_problems as case_problems
 
     found = []
     for path in EXAMPLES:

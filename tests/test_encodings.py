@@ -13,9 +13,10 @@ from problems import reference_examples
 from reference_hints import REFERENCE_HINTS
 
 from tabula.synthesis import get_backend
-from tabula.synthesis.backends.bounded import END, Formula, K, Key, analyse
 from tabula.synthesis.backends.export import cpsat_text, smt2_text
 from tabula.synthesis.backends.smtlib import SmtLibSink
+from tabula.synthesis.bounded.analysis import analyse
+from tabula.synthesis.bounded.pb import END, Formula, K, Key
 
 z3 = pytest.importorskip("z3")
 
@@ -160,7 +161,7 @@ def test_pool_maps_keys_to_variables_and_back():
 
 
 def test_formula_folds_constants_without_new_variables():
-    from tabula.synthesis.backends.bounded import FALSE, TRUE
+    from tabula.synthesis.bounded.pb import FALSE, TRUE
 
     f = Formula(SmtLibSink())
     x = f.var(K("x"))
@@ -238,13 +239,13 @@ def test_export_command_bad_input_is_one_clear_line(run_cli, reference_dir, args
 def encoded_cost(problem, first_visits, N: int):
     """Solve the CP-SAT model with its first-visit positions fixed to ``first_visits`` (actions)."""
     pytest.importorskip("ortools")
-    from tabula.synthesis.backends.cpsat import CpSatSession
+    from tabula.synthesis.backends.cpsat import CpSatRun
 
-    session = CpSatSession(problem, analyse(problem), N, False, workers=1, seed=0)
+    session = CpSatRun(problem, analyse(problem), N, False, workers=1, seed=0)
     enc = session.encoding
     fixed = [problem.by_action[a].index for a in first_visits]
     for i in range(N):
-        enc.f.clause([enc.act(i, fixed[i] if i < len(fixed) else END)])
+        enc.formula.clause([enc.act(i, fixed[i] if i < len(fixed) else END)])
     return session.minimize(enc.objective(), 10)
 
 

@@ -6,9 +6,9 @@ synthesizer fills from the world. Arguments are positional, aligned with the act
 
 from __future__ import annotations
 
-from typing import Literal, Union
+from typing import Any, Literal, Union
 
-from pydantic import Field
+from pydantic import Field, ValidationInfo, model_validator
 
 from tabula.model.domain import Domain, Frozen
 
@@ -38,6 +38,20 @@ class ActionCall(Frozen):
 
     action: str
     args: tuple[Argument, ...] = ()
+
+    @model_validator(mode="before")
+    @classmethod
+    def _documented_form(cls, data: Any, info: ValidationInfo) -> Any:
+        """With a domain in the validation context, also read the form :meth:`as_json` writes
+        (arguments by parameter name; null is a hole, speech is its text)."""
+        domain = (info.context or {}).get("domain")
+        if domain is None or not isinstance(data, dict) or not isinstance(data.get("args"), dict):
+            return data
+        schema = domain.action(data.get("action", ""))
+        given = data["args"]
+        args = [Hole(category=p.category) if given.get(p.name) is None
+                else Speech(text=str(given[p.name])) if p.is_speech else str(given[p.name]) for p in schema.params]
+        return {"action": schema.name, "args": tuple(args)}
 
     @property
     def holes(self) -> tuple[int, ...]:

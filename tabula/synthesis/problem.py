@@ -1,4 +1,4 @@
-"""The trace problem of one recording (DESIGN.md, "The trace problem"), grounded once.
+"""The trace problem of one recording (docs/semantics.md, "The trace problem"), grounded once.
 
 A :class:`TraceProblem` holds everything a backend needs and nothing it must recompute:
 the waypoints, the core-command hints, the detached entities, the candidate move targets

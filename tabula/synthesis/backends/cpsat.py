@@ -1,4 +1,4 @@
-"""CP-SAT backend: the bounded encoding of :mod:`.bounded` solved by OR-Tools CP-SAT.
+"""CP-SAT backend: the bounded encoding (:mod:`tabula.synthesis.bounded`) solved by OR-Tools CP-SAT.
 
 The pseudo-Boolean model maps onto CP-SAT's own constraints: one-hot rows and the distinct first
 visits are ``AddExactlyOne`` / ``AddAtMostOne``; definitions and ladder counters are
@@ -19,12 +19,18 @@ from typing import Sequence
 
 from ortools.sat.python import cp_model  # at module top: a missing package fails the import (registry)
 
-from tabula.synthesis.backends.bounded import (
-    Analysis, BaseSink, BoundedBackend, Encoding, Formula, Solution, decode, normalize,
-)
+from tabula.synthesis.bounded.analysis import Analysis
+from tabula.synthesis.bounded.decode import Solution, decode
+from tabula.synthesis.bounded.driver import BoundedBackend
+from tabula.synthesis.bounded.encoding import Encoding
+from tabula.synthesis.bounded.pb import BaseSink, Formula, normalize
 from tabula.synthesis.problem import TraceProblem
+from tabula.synthesis.result import Status
 
-__all__ = ["CpSatBackend", "CpSatSink", "CpSatSession"]
+__all__ = ["CpSatBackend", "CpSatSink", "CpSatRun"]
+
+_STATUS = {cp_model.OPTIMAL: Status.optimal, cp_model.FEASIBLE: Status.feasible, cp_model.INFEASIBLE: Status.infeasible}
+"""CP-SAT's answer -> ours (anything else: no model within the time limit)."""
 
 _INF = cp_model.INT_MAX
 
@@ -68,8 +74,8 @@ class CpSatSink(BaseSink):
         self.model.add_automaton(kinds, 0, [1, 2], [(0, 0, 1), (0, 2, 2), (1, 0, 1), (1, 1, 1), (1, 2, 2), (2, 2, 2)])
 
 
-class CpSatSession:
-    """One CP-SAT model of one problem at one bound."""
+class CpSatRun:
+    """One CP-SAT model of one problem at one bound (a :class:`~tabula.synthesis.bounded.driver.SolverRun`)."""
 
     lex_by_search = False  # one optimisation over lexicographic weights proves the order directly
 
@@ -101,19 +107,17 @@ class CpSatSession:
         expr = cp_model.LinearExpr.weighted_sum([self.sink.vars[x] for _, x in norm], [c for c, _ in norm])
         self.sink.model.minimize(expr + offset)
 
-    def minimize(self, terms, seconds: float) -> tuple[str, Solution | None]:
+    def minimize(self, terms, seconds: float) -> tuple[Status, Solution | None]:
         self._objective(terms)
-        status = self._solve(seconds)
-        name = {cp_model.OPTIMAL: "optimal", cp_model.FEASIBLE: "feasible", cp_model.INFEASIBLE: "infeasible"}
-        found = name.get(status, "unknown")
-        return found, decode(self.encoding, self.value) if self.value else None
+        status = _STATUS.get(self._solve(seconds), Status.timeout)
+        return status, decode(self.encoding, self.value) if self.value else None
 
-    def satisfy(self, seconds: float) -> tuple[str, Solution | None]:
+    def satisfy(self, seconds: float) -> tuple[Status, Solution | None]:
         self.sink.model.clear_objective()
-        status = self._solve(seconds)
-        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-            return "sat", decode(self.encoding, self.value)
-        return ("infeasible" if status == cp_model.INFEASIBLE else "unknown"), None
+        status = _STATUS.get(self._solve(seconds), Status.timeout)
+        if status in (Status.optimal, Status.feasible):
+            return Status.feasible, decode(self.encoding, self.value)
+        return status, None
 
     def hint(self, lits) -> None:
         model = self.sink.model
@@ -129,7 +133,7 @@ class CpSatSession:
 
 
 class CpSatBackend(BoundedBackend):
-    """Bounded-length CP-SAT backend (see :mod:`tabula.synthesis.backends.bounded` for the bound)."""
+    """Bounded-length CP-SAT backend (see :mod:`tabula.synthesis.bounded.driver` for the bound)."""
 
     name = "cpsat"
 
@@ -138,5 +142,5 @@ class CpSatBackend(BoundedBackend):
         self.workers = workers
         self.seed = seed
 
-    def session(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool) -> CpSatSession:
-        return CpSatSession(problem, analysis, N, relaxed, workers=self.workers, seed=self.seed)
+    def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool) -> CpSatRun:
+        return CpSatRun(problem, analysis, N, relaxed, workers=self.workers, seed=self.seed)

@@ -1,7 +1,7 @@
-"""Exported encodings: one recording's bounded model as SMT-LIB 2 or as a CP-SAT model file.
+"""Exported encodings: one trace problem's bounded model as SMT-LIB 2 or as a CP-SAT model file.
 
-``python -m tabula.synthesis.backends.export`` regenerates ``encodings/`` from ``examples/*.json``
-(``--check`` only reports stale files); ``tabula export-encoding`` exports any case's recording.
+``tabula export-encoding`` exports any case's recording; ``python tools/regen.py encodings``
+regenerates ``encodings/`` from ``examples/*.json`` (``--check`` only reports stale files).
 
 The SMT-LIB file is self-contained: declarations, assertions, ``(minimize cost)``, ``(minimize
 length)`` (lexicographic: cost first), ``(check-sat)``. It is written at the bound ``N`` on
@@ -13,26 +13,30 @@ names which action (names are derived from the encoding's keys: ``act[i,g:action
 
 from __future__ import annotations
 
-import argparse
-import sys
-from pathlib import Path
-
-from tabula.synthesis.backends.bounded import Analysis, Encoding, Formula, analyse
+from tabula.errors import BackendError, InputError
+from tabula.synthesis.backends.base import hint_text
 from tabula.synthesis.backends.smtlib import SmtLibSink
+from tabula.synthesis.bounded.analysis import Analysis, analyse
+from tabula.synthesis.bounded.encoding import Encoding
+from tabula.synthesis.bounded.pb import Formula
 from tabula.synthesis.problem import TraceProblem
+from tabula.synthesis.registry import get_backend
 
-__all__ = ["settled_bound", "smt2_text", "cpsat_text", "export_text", "example_exports", "main"]
+__all__ = ["FORMATS", "SUFFIX", "Optimum", "settled_bound", "smt2_text", "cpsat_text", "export_text"]
 
 FORMATS = ("smt2", "cpsat")
+"""The export formats: SMT-LIB 2 with ``minimize``, and CP-SAT's model in protobuf text format."""
+
 SUFFIX = {"smt2": ".smt2", "cpsat": ".cpsat.txt"}
+"""The file name ending of each format."""
+
+Optimum = tuple[int | None, int | None]
+"""``(cost, length)`` of the optimum; ``(None, None)``: infeasible."""
 
 
 def settled_bound(problem: TraceProblem, prefer: str = "cpsat") -> tuple[int, int | None, int | None]:
     """``(N, cost, length)``: the bound a solve settles on and its optimum (cost and length None when
     infeasible). Uses the ``prefer`` backend, the other bounded one if that solver is missing."""
-    from tabula.errors import BackendError
-    from tabula.synthesis.registry import get_backend
-
     order = [prefer] + [b for b in ("cpsat", "z3") if b != prefer]
     last: Exception | None = None
     for name in order:
@@ -49,13 +53,15 @@ def settled_bound(problem: TraceProblem, prefer: str = "cpsat") -> tuple[int, in
     raise last  # type: ignore[misc]
 
 
-def _header(problem: TraceProblem, analysis: Analysis, N: int, title: str, expected, comment: str) -> list[str]:
+def _header(problem: TraceProblem, analysis: Analysis, N: int, title: str, expected: Optimum | None,
+            comment: str) -> list[str]:
+    """The header lines, each behind ``comment``: the problem, the bound, the optimum, the candidates."""
     p = problem
     lines = [
         f"{title}",
         "Tabula bounded encoding (encodings/README.md); regenerate with: python -m tabula.synthesis.backends.export",
         f"start {p.start!r}; waypoints {list(p.waypoints)}; detached {list(p.detached)}; rejoin {list(p.rejoin)}",
-        "hints: " + "; ".join(" or ".join(a.describe() for a in h.alternatives) for h in p.hints),
+        "hints: " + "; ".join(hint_text(p, j) for j in range(len(p.hints))),
         f"penalties: new_action={p.penalties.new_action} empty_waypoint={p.penalties.empty_waypoint} "
         f"creation={p.penalties.creation} duplicate_creation={p.penalties.duplicate_creation}",
         f"first-visit bound N = {N}; replay rounds R = {analysis.rounds}; structural bound {analysis.structural_bound}",
@@ -66,14 +72,14 @@ def _header(problem: TraceProblem, analysis: Analysis, N: int, title: str, expec
     return [f"{comment} {line}" if line else comment for line in lines]
 
 
-def _expectation(expected) -> str:
+def _expectation(expected: Optimum | None) -> str:
     if expected is None:
         return "expected optimum: not computed (the bound was given)"
     cost, length = expected
     return f"expected optimum: cost = {cost}, length = {length}" if cost is not None else "expected: unsat"
 
 
-def smt2_text(problem: TraceProblem, N: int | None = None, *, title: str = "", expected=None) -> str:
+def smt2_text(problem: TraceProblem, N: int | None = None, *, title: str = "", expected: Optimum | None = None) -> str:
     """The SMT-LIB 2 model of ``problem`` at bound ``N`` (default: the bound a solve settles on)."""
     analysis = analyse(problem)
     if N is None:
@@ -98,9 +104,9 @@ def smt2_text(problem: TraceProblem, N: int | None = None, *, title: str = "", e
     return "\n".join(lines) + "\n"
 
 
-def cpsat_text(problem: TraceProblem, N: int | None = None, *, title: str = "", expected=None) -> str:
+def cpsat_text(problem: TraceProblem, N: int | None = None, *, title: str = "", expected: Optimum | None = None) -> str:
     """The CP-SAT model (protobuf text format, objective ``cost * M + length``) at bound ``N``."""
-    from tabula.synthesis.backends.cpsat import CpSatSession
+    from tabula.synthesis.backends.cpsat import CpSatRun  # here: OR-Tools is needed for this format only
 
     analysis = analyse(problem)
     if N is None:
@@ -115,70 +121,20 @@ def cpsat_text(problem: TraceProblem, N: int | None = None, *, title: str = "", 
         model.add_bool_or([x])
         model.add_bool_or([~x])
         return "\n".join(header) + f"\n# infeasible before encoding: {analysis.reason}\n" + str(model.proto)
-    session = CpSatSession(problem, analysis, N, False, workers=1, seed=0)
-    M = session.encoding.max_length + 1
+    run = CpSatRun(problem, analysis, N, False, workers=1, seed=0)
+    M = run.encoding.max_length + 1
     header.append(f"# objective = cost * {M} + length")
-    return "\n".join(header) + "\n" + session.model_text()
+    return "\n".join(header) + "\n" + run.model_text()
 
 
 def export_text(problem: TraceProblem, fmt: str, N: int | None = None, *, title: str = "") -> str:
+    """The model of ``problem`` in format ``fmt`` at bound ``N`` (default: the bound a solve settles on,
+    whose optimum the header then records)."""
     if fmt not in FORMATS:
-        raise ValueError(f"unknown encoding format {fmt!r}")
+        raise InputError("format", fmt, f"unknown encoding format; known: {', '.join(FORMATS)}")
     expected = None
     if N is None:
         N, cost, length = settled_bound(problem, "z3" if fmt == "smt2" else "cpsat")
         expected = (cost, length)
     make = smt2_text if fmt == "smt2" else cpsat_text
     return make(problem, N, title=title, expected=expected)
-
-
-# ---------------------------------------------------------------- the examples
-
-
-def case_problems(path: str | Path) -> list[TraceProblem]:
-    """Every recording's problem of a case, as a session builds them (language front end hints)."""
-    from tabula.model.load import load_case
-    from tabula.session import Session
-
-    path = Path(path)
-    session = Session.from_case(load_case(path))
-    return [o.problem for o in session.outcomes]
-
-
-def example_exports(examples: Path, out: Path) -> dict[Path, str]:
-    """``{file: text}`` for every recording of every example, in both formats."""
-    files: dict[Path, str] = {}
-    for case in sorted(examples.glob("*.json")):
-        for k, problem in enumerate(case_problems(case), start=1):
-            N, cost, length = settled_bound(problem)
-            for fmt in FORMATS:
-                title = f"{case.name}, recording {k} ({fmt})"
-                make = smt2_text if fmt == "smt2" else cpsat_text
-                files[out / f"{case.stem}-{k}{SUFFIX[fmt]}"] = make(problem, N, title=title, expected=(cost, length))
-    return files
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m tabula.synthesis.backends.export", description=__doc__)
-    root = Path(__file__).resolve().parents[3]
-    parser.add_argument("--examples", type=Path, default=root / "examples")
-    parser.add_argument("--out", type=Path, default=root / "encodings")
-    parser.add_argument("--check", action="store_true", help="exit 1 if a committed file differs")
-    args = parser.parse_args(argv)
-    from tabula.commands.output import emit
-
-    files = example_exports(args.examples, args.out)
-    stale = [f for f, text in files.items() if not f.is_file() or f.read_text(encoding="utf-8") != text]
-    if args.check:
-        for f in stale:
-            print(f"stale: {f}", file=sys.stderr)
-        return 1 if stale else 0
-    args.out.mkdir(parents=True, exist_ok=True)
-    for f, text in files.items():
-        emit(text, str(f))
-        print(f"wrote {f}")
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -1,4 +1,4 @@
-"""SMT-LIB 2 text of the bounded encoding (see :mod:`.bounded`).
+"""SMT-LIB 2 text of the bounded encoding (see :mod:`tabula.synthesis.bounded`).
 
 :class:`SmtLibSink` writes the pseudo-Boolean model as plain SMT-LIB 2: every variable a
 ``Bool`` constant named after its key, clauses as ``or``, cardinality and linear constraints as
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from tabula.synthesis.backends.bounded import BaseSink, normalize
+from tabula.synthesis.bounded.pb import BaseSink, normalize
 
 __all__ = ["SmtLibSink", "symbol"]
 

@@ -1,4 +1,4 @@
-"""Z3 backend: the bounded encoding of :mod:`.bounded` solved by Z3.
+"""Z3 backend: the bounded encoding (:mod:`tabula.synthesis.bounded`) solved by Z3.
 
 The pseudo-Boolean model is handed to Z3 as SMT-LIB 2 text in Z3's dialect (:mod:`.smtlib`:
 clauses, ``(_ pbeq ...)`` for one-hot rows and linear equalities, ``(_ at-most 1 ...)`` for distinct
@@ -20,15 +20,21 @@ from __future__ import annotations
 
 import z3  # at module top: a missing package fails the import (registry)
 
-from tabula.synthesis.backends.bounded import Analysis, BoundedBackend, Encoding, Formula, Solution, decode, normalize
 from tabula.synthesis.backends.smtlib import SmtLibSink
+from tabula.synthesis.bounded.analysis import Analysis
+from tabula.synthesis.bounded.decode import Solution, decode
+from tabula.synthesis.bounded.driver import BoundedBackend
+from tabula.synthesis.bounded.encoding import Encoding
+from tabula.synthesis.bounded.pb import Formula, normalize
 from tabula.synthesis.problem import TraceProblem
+from tabula.synthesis.result import Status
 
-__all__ = ["Z3Backend", "Z3Session"]
+__all__ = ["Z3Backend", "Z3Run"]
 
 
-class Z3Session:
-    """One Z3 model of one problem at one bound (kept as SMT-LIB text; each solve parses it)."""
+class Z3Run:
+    """One Z3 model of one problem at one bound, kept as SMT-LIB text that each solve parses (a
+    :class:`~tabula.synthesis.bounded.driver.SolverRun`)."""
 
     lex_by_search = True  # an incremental solver answers "anything smaller?" faster than Optimize
 
@@ -55,7 +61,7 @@ class Z3Session:
                 out.append(f"(assert-soft {names[x]} :weight {-c})")
         return "\n".join(out)
 
-    def minimize(self, terms, seconds: float) -> tuple[str, Solution | None]:
+    def minimize(self, terms, seconds: float) -> tuple[Status, Solution | None]:
         opt = z3.Optimize()
         opt.set("timeout", max(1, int(seconds * 1000)))
         opt.set("random_seed", self.seed)
@@ -65,7 +71,7 @@ class Z3Session:
         answer = opt.check()
         if answer == z3.unsat:
             self.value = None
-            return "infeasible", None
+            return Status.infeasible, None
         model = None
         try:
             model = opt.model()
@@ -73,11 +79,11 @@ class Z3Session:
             model = None
         if model is None or (answer != z3.sat and len(model) == 0):
             self.value = None
-            return "unknown", None
+            return Status.timeout, None
         self._read(model)
-        return ("optimal" if answer == z3.sat else "feasible"), decode(self.encoding, self.value)
+        return (Status.optimal if answer == z3.sat else Status.feasible), decode(self.encoding, self.value)
 
-    def satisfy(self, seconds: float) -> tuple[str, Solution | None]:
+    def satisfy(self, seconds: float) -> tuple[Status, Solution | None]:
         """Check the constraints so far with one incremental solver (only new text is parsed)."""
         if self.solver is None:
             self.solver = z3.SolverFor("QF_FD")  # Booleans and pseudo-Boolean constraints: the SAT core
@@ -90,9 +96,9 @@ class Z3Session:
         answer = self.solver.check()
         if answer == z3.sat:
             self._read(self.solver.model())
-            return "sat", decode(self.encoding, self.value)
+            return Status.feasible, decode(self.encoding, self.value)
         self.value = None
-        return ("infeasible" if answer == z3.unsat else "unknown"), None
+        return (Status.infeasible if answer == z3.unsat else Status.timeout), None
 
     def hint(self, lits) -> None:
         """Z3's optimiser takes no solution hints; the cost bound the driver adds does the work."""
@@ -111,7 +117,7 @@ class Z3Session:
 
 
 class Z3Backend(BoundedBackend):
-    """Bounded-length Z3 backend (see :mod:`tabula.synthesis.backends.bounded` for the bound)."""
+    """Bounded-length Z3 backend (see :mod:`tabula.synthesis.bounded.driver` for the bound)."""
 
     name = "z3"
 
@@ -120,5 +126,5 @@ class Z3Backend(BoundedBackend):
         self.seed = seed
         self.engine = engine
 
-    def session(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool) -> Z3Session:
-        return Z3Session(problem, analysis, N, relaxed, seed=self.seed, engine=self.engine)
+    def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool) -> Z3Run:
+        return Z3Run(problem, analysis, N, relaxed, seed=self.seed, engine=self.engine)
