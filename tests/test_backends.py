@@ -251,6 +251,62 @@ def test_bound_argument_on_a_reference_case():
     assert result.stats.length_bound >= 4
 
 
+# ---------------------------------------------------------------- shared result assembly, solver runs, logging
+
+
+def _t1():
+    return next(e for e in reference_examples() if e.id.startswith("T1_")).problem
+
+
+def test_a_claimed_cost_the_checker_disagrees_with_is_an_error_at_an_optimum():
+    from tabula.errors import SynthesisError
+    from tabula.synthesis.backends.base import Answer, assemble
+    from tabula.synthesis.result import Stats
+
+    problem = _t1()
+    trace = AStarBackend().solve(problem).trace
+    stats = Stats(backend="test", seconds=0.0)
+    cost = evaluate(problem, trace).cost.total
+    assert assemble(problem, Answer(Status.optimal, trace, encoded_cost=cost), stats).trace == trace
+    with pytest.raises(SynthesisError, match="disagrees with the checker"):
+        assemble(problem, Answer(Status.optimal, trace, encoded_cost=cost + 1), stats)
+    timed_out = assemble(problem, Answer(Status.timeout, trace, "late", encoded_cost=cost + 1), stats)
+    assert timed_out.trace == trace and timed_out.reason == "late"  # overstated, not understated: kept
+
+
+def test_an_inadmissible_trace_found_before_a_time_limit_is_dropped():
+    from tabula.synthesis.backends.base import Answer, assemble
+    from tabula.synthesis.result import Stats
+
+    problem = _t1()
+    trace = AStarBackend().solve(problem).trace
+    cut = trace.model_copy(update={"actions": trace.actions[:1], "first_visits": 1})
+    result = assemble(problem, Answer(Status.timeout, cut, "late", encoded_cost=99), Stats(backend="t", seconds=0))
+    assert result.trace is None and result.status is Status.timeout and result.reason == "late"
+
+
+@pytest.mark.parametrize("name", BOUNDED)
+def test_solver_runs_answer_with_statuses(name):
+    from tabula.synthesis.bounded.analysis import analyse as analysis_of
+
+    problem = _t1()
+    run = get_backend(name).new_run(problem, analysis_of(problem), 4, False)
+    status, solution = run.minimize(run.encoding.objective(), 10)
+    assert status is Status.optimal and solution.cost == 2
+    status, solution = run.satisfy(10)
+    assert status is Status.feasible and solution is not None
+    run.encoding.formula.clause([])
+    assert run.satisfy(10) == (Status.infeasible, None)
+
+
+@pytest.mark.parametrize("name", BOUNDED)
+def test_the_bound_loop_logs_each_solve_at_debug_level(name, caplog):
+    with caplog.at_level("DEBUG", logger="tabula.synthesis.bounded.driver"):
+        get_backend(name).solve(_t1())
+    assert any(r.getMessage().startswith(f"{name}: N=") for r in caplog.records)
+    assert any(r.getMessage().startswith(f"{name}: lex") for r in caplog.records)
+
+
 # ---------------------------------------------------------------- generated problems
 
 ROOMS = ("kitchen", "garage", "bedroom")

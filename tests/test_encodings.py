@@ -327,3 +327,79 @@ def test_export_of_a_problem_infeasible_before_encoding_has_no_solution():
     assert z3_optimum(smt2_text(p, 2), is_file=False)[0] == "unsat"
     pytest.importorskip("ortools")
     assert cpsat_optimum(cpsat_text(p, 2))[0] == "INFEASIBLE"
+
+
+# ---------------------------------------------------------------- hints files, recordings, regeneration
+
+
+def test_hints_files_in_either_form_read_back_to_the_same_hints(tmp_path):
+    from tabula.bench import read_hints
+    from tabula.errors import DomainError
+    from tabula.model.load import load_domain
+
+    domain = load_domain("home")
+    path = tmp_path / "hints.json"
+    read = 0
+    for hints in REFERENCE_HINTS.values():
+        try:
+            documented = hints.as_json(domain)
+        except DomainError:  # an action of another domain
+            continue
+        path.write_text(json.dumps(documented), encoding="utf-8")
+        assert read_hints(path, domain) == hints
+        path.write_text(hints.model_dump_json(), encoding="utf-8")
+        assert read_hints(path, domain) == hints
+        read += 1
+    assert read >= 5
+
+
+def test_a_bad_hints_file_names_the_field(tmp_path):
+    from tabula.bench import read_hints
+    from tabula.errors import InputError
+    from tabula.model.load import load_domain
+
+    path = tmp_path / "hints.json"
+    path.write_text(json.dumps({"clauses": [{"text": "x", "kind": "wish"}]}), encoding="utf-8")
+    with pytest.raises(InputError) as caught:
+        read_hints(path, load_domain("home"))
+    assert caught.value.field == "--hints.clauses[0].kind" and caught.value.value == "wish"
+
+
+def test_a_recording_problem_with_given_hints_keeps_the_earlier_recordings_parse():
+    from conftest import EXAMPLES_DIR
+
+    from tabula.bench import recording_problem
+    from tabula.model import Hints
+    from tabula.model.load import load_case
+    from tabula.session import Session
+
+    case = load_case(EXAMPLES_DIR / "spill.json")
+    outcomes = Session.from_case(case).outcomes
+    assert recording_problem(case, 1, outcomes[1].hints) == outcomes[1].problem
+    changed = Hints(clauses=(REFERENCE_HINTS["say hello"].clauses[0],))
+    problem = recording_problem(case, 1, changed)
+    assert problem.hints == changed.commands
+    assert problem.world == outcomes[1].problem.world and problem.rejoin == outcomes[1].problem.rejoin
+    assert recording_problem(case, 0, changed).hints == changed.commands
+
+
+def test_regenerating_encodings_rewrites_exactly_the_stale_files(tmp_path, monkeypatch):
+    import importlib
+    import shutil
+
+    from conftest import EXAMPLES_DIR
+
+    monkeypatch.syspath_prepend(str(REPO / "tools"))
+    regen = importlib.import_module("regen_encodings")
+    (tmp_path / "examples").mkdir()
+    shutil.copy(EXAMPLES_DIR / "groceries.json", tmp_path / "examples")
+    shutil.copytree(EXAMPLES_DIR / "maps", tmp_path / "examples" / "maps")
+    (tmp_path / "encodings").mkdir()
+    fresh, stale = tmp_path / "encodings" / "groceries-1.smt2", tmp_path / "encodings" / "groceries-1.cpsat.txt"
+    shutil.copy(ENCODINGS / fresh.name, fresh)
+    stale.write_text("outdated\n", encoding="utf-8")
+    assert regen.regenerate(tmp_path, True) == [stale]
+    assert stale.read_text(encoding="utf-8") == "outdated\n"
+    assert regen.regenerate(tmp_path, False) == [stale]
+    assert stale.read_text(encoding="utf-8") == (ENCODINGS / stale.name).read_text(encoding="utf-8")
+    assert regen.regenerate(tmp_path, True) == []
