@@ -1,5 +1,5 @@
 ; groceries.json, recording 1 (smt2)
-; Tabula bounded encoding (encodings/README.md); regenerate with: python -m tabula.synthesis.backends.export
+; Tabula bounded encoding (encodings/README.md); regenerate with: python tools/regen.py encodings
 ; start 'home base'; waypoints ['garage', 'kitchen', 'garage', 'kitchen']; detached []; rejoin []
 ; hints: put(groceries, _)
 ; penalties: new_action=1 empty_waypoint=1 creation=1 duplicate_creation=1

@@ -1,5 +1,5 @@
 ; hospital.json, recording 1 (smt2)
-; Tabula bounded encoding (encodings/README.md); regenerate with: python -m tabula.synthesis.backends.export
+; Tabula bounded encoding (encodings/README.md); regenerate with: python tools/regen.py encodings
 ; start 'lobby'; waypoints ['entrance']; detached []; rejoin []
 ; hints: tell(directions to the visitor center); say('would you like me to escort you there')
 ; penalties: new_action=1 empty_waypoint=1 creation=1 duplicate_creation=1

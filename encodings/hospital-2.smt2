@@ -1,5 +1,5 @@
 ; hospital.json, recording 2 (smt2)
-; Tabula bounded encoding (encodings/README.md); regenerate with: python -m tabula.synthesis.backends.export
+; Tabula bounded encoding (encodings/README.md); regenerate with: python tools/regen.py encodings
 ; start 'entrance'; waypoints ['visitor center', 'entrance']; detached []; rejoin ['person']
 ; hints: 
 ; penalties: new_action=1 empty_waypoint=1 creation=1 duplicate_creation=1

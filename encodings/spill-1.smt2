@@ -1,5 +1,5 @@
 ; spill.json, recording 1 (smt2)
-; Tabula bounded encoding (encodings/README.md); regenerate with: python -m tabula.synthesis.backends.export
+; Tabula bounded encoding (encodings/README.md); regenerate with: python tools/regen.py encodings
 ; start 'cashiers'; waypoints ['aisle_2', 'meat_section', 'beverages_section']; detached []; rejoin []
 ; hints: 
 ; penalties: new_action=1 empty_waypoint=1 creation=1 duplicate_creation=1

@@ -1,5 +1,5 @@
 ; spill.json, recording 3 (smt2)
-; Tabula bounded encoding (encodings/README.md); regenerate with: python -m tabula.synthesis.backends.export
+; Tabula bounded encoding (encodings/README.md); regenerate with: python tools/regen.py encodings
 ; start 'beverages_section'; waypoints ['cashiers']; detached []; rejoin ['aisle_2', 'meat_section', 'beverages_section']
 ; hints: 
 ; penalties: new_action=1 empty_waypoint=1 creation=1 duplicate_creation=1

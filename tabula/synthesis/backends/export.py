@@ -59,7 +59,7 @@ def _header(problem: TraceProblem, analysis: Analysis, N: int, title: str, expec
     p = problem
     lines = [
         f"{title}",
-        "Tabula bounded encoding (encodings/README.md); regenerate with: python -m tabula.synthesis.backends.export",
+        "Tabula bounded encoding (encodings/README.md); regenerate with: python tools/regen.py encodings",
         f"start {p.start!r}; waypoints {list(p.waypoints)}; detached {list(p.detached)}; rejoin {list(p.rejoin)}",
         "hints: " + "; ".join(hint_text(p, j) for j in range(len(p.hints))),
         f"penalties: new_action={p.penalties.new_action} empty_waypoint={p.penalties.empty_waypoint} "
