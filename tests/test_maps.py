@@ -1,4 +1,4 @@
-"""ROS occupancy-grid maps: PGM (P5, P2) and YAML loading, coordinates, occupancy, PNG encoding."""
+"""ROS occupancy-grid maps: PGM (P5, P2) and YAML loading, coordinates, occupancy, PNG encoding (via Pillow)."""
 
 from __future__ import annotations
 
@@ -201,7 +201,11 @@ def test_shipped_maps_are_the_reference_maps(name):
 
 
 def decode_png(data: bytes) -> tuple[dict, list[bytes]]:
-    """A minimal PNG reader for tests: chunk CRCs checked, filter type 0 only."""
+    """A PNG reader for tests: chunks and CRCs checked here, pixels decoded by Pillow (one byte per sample)."""
+    from io import BytesIO
+
+    from PIL import Image
+
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     pos, chunks = 8, []
     while pos < len(data):
@@ -213,14 +217,14 @@ def decode_png(data: bytes) -> tuple[dict, list[bytes]]:
         pos += 12 + length
     assert chunks[0][0] == b"IHDR" and chunks[-1][0] == b"IEND"
     w, h, depth, colour, *_ = struct.unpack(">IIBBBBB", chunks[0][1])
-    raw = zlib.decompress(b"".join(body for kind, body in chunks if kind == b"IDAT"))
-    per_pixel = {0: 1, 2: 3, 3: 1, 6: 4}[colour]
-    stride = 1 + w * per_pixel
-    rows = [raw[i * stride : (i + 1) * stride] for i in range(h)]
-    assert all(r[0] == 0 for r in rows)
+    image = Image.open(BytesIO(data), formats=["PNG"])
+    assert image.size == (w, h) and image.mode == {0: "L", 2: "RGB", 3: "P", 6: "RGBA"}[colour]
+    pixels = image.tobytes()
+    stride = len(pixels) // h
+    rows = [pixels[i * stride : (i + 1) * stride] for i in range(h)]
     header = {"width": w, "height": h, "depth": depth, "colour": colour,
               "palette": next((b for k, b in chunks if k == b"PLTE"), None)}
-    return header, [r[1:] for r in rows]
+    return header, rows
 
 
 def test_png_round_trip_grey_rgb_and_palette():
@@ -249,3 +253,25 @@ def test_atomic_write_leaves_only_the_target(tmp_path):
     assert target.read_bytes() == b"abc"
     assert os.listdir(tmp_path) == ["out.png"]
     assert target.stat().st_mode & 0o777 == 0o644
+
+
+def test_a_header_declaring_a_huge_image_fails_before_decoding(tmp_path):
+    path = tmp_path / "huge.pgm"
+    path.write_bytes(b"P5\n60000 60000\n255\n\x00\x00")
+    with pytest.raises(MapError, match="map image too large: 60000x60000 pixels"):
+        read_pgm(path)
+    path.write_bytes(b"P2\n4000 4000\n255\n1 2 3\n")  # within the pixel limit, but the file cannot hold it
+    with pytest.raises(MapError, match="truncated PGM: 3 of 16000000 pixels"):
+        read_pgm(path)
+
+
+def test_p2_negative_values_are_refused(tmp_path):
+    path = tmp_path / "m.pgm"
+    path.write_text("P2\n2 1\n255\n-1 3\n", encoding="ascii")
+    with pytest.raises(MapError, match="whole numbers"):
+        read_pgm(path)
+
+
+def test_p5_with_a_small_maxval_is_scaled(tmp_path):
+    path = write_p5(tmp_path / "m.pgm", 3, 1, [0, 3, 7], maxval=7)
+    assert read_pgm(path)[2] == bytes([0, round(3 * 255 / 7), 255])

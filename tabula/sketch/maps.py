@@ -1,6 +1,7 @@
 """ROS map_server occupancy grids: read the PGM image and its YAML metadata, convert coordinates.
 
-A map is a grey-level image (PGM, binary ``P5`` or plain ``P2``) plus a YAML file giving its
+A map is a grey-level image (PGM, binary ``P5`` or plain ``P2``; decoded by Pillow once its header
+has been checked) plus a YAML file giving its
 ``resolution`` (metres per pixel) and ``origin`` (``[x, y, yaw]`` of the *lower-left* pixel, in
 metres). Image row 0 is the top of the map while map *y* grows upward, so pixel ``(col, row)``
 covers the square whose lower-left corner is
@@ -26,12 +27,9 @@ comments, numbers, plain or quoted strings and one-line ``[a, b, c]`` lists. Any
 from __future__ import annotations
 
 import math
-import os
 import re
-import struct
-import tempfile
-import zlib
 from dataclasses import dataclass, field
+from io import BytesIO
 from pathlib import Path
 from typing import Any, Literal
 
@@ -163,8 +161,7 @@ class OccupancyMap:
         c0, r0, c1, r1 = crop or (0, 0, self.width, self.height)
         grid = self.grid()[r0:r1, c0:c1]
         palette = bytes(MAP_COLOURS[0] + MAP_COLOURS[1] + MAP_COLOURS[2])
-        rows = [bytes(row) for row in grid.tolist()]
-        return encode_png(c1 - c0, r1 - r0, rows, palette=palette)
+        return encode_png(c1 - c0, r1 - r0, [row.tobytes() for row in grid], palette=palette)
 
 
 MAP_COLOURS = ((255, 255, 255), (214, 214, 210), (60, 60, 66))
@@ -182,6 +179,9 @@ def _classify(v: int, negate: bool, occupied: float, free: float) -> Occupancy:
 
 # ---------------------------------------------------------------- PGM
 
+MAP_PIXEL_LIMIT = MAP_IMAGE_LIMIT
+"""Most pixels a map image may declare: checked on the header, before any pixel is decoded."""
+
 
 def read_pgm(path: str | Path, field: str = "map.image") -> tuple[int, int, bytes]:
     """``(width, height, pixels)`` of a PGM file (``P5`` binary or ``P2`` plain), values scaled to 0..255."""
@@ -192,10 +192,9 @@ def read_pgm(path: str | Path, field: str = "map.image") -> tuple[int, int, byte
 _PGM_TOKEN = re.compile(rb"\s*(?:#[^\n]*\n\s*)*(\S+)")
 
 
-def parse_pgm(data: bytes, source: str = "image", field: str = "map.image") -> tuple[int, int, bytes]:
-    """Parse PGM bytes; header comments (``# ...``) are allowed between fields."""
-    magic = data[:2]
-    if magic not in (b"P5", b"P2"):
+def _pgm_header(data: bytes, source: str, field: str) -> tuple[int, int, int]:
+    """Width, height and maximum value from a PGM header, checked (Pillow's errors would not name them)."""
+    if data[:2] not in (b"P5", b"P2"):
         raise MapError(field, source, "not a PGM image (expected the magic number P5 or P2)")
     pos = 2
     header = []
@@ -208,29 +207,53 @@ def parse_pgm(data: bytes, source: str = "image", field: str = "map.image") -> t
     width, height, maxval = header
     if width <= 0 or height <= 0 or not 0 < maxval < 65536:
         raise MapError(field, source, f"bad PGM header: {width}x{height}, maximum value {maxval}")
+    if width * height > MAP_PIXEL_LIMIT:
+        raise MapError(field, source, f"map image too large: {width}x{height} pixels (the limit is {MAP_PIXEL_LIMIT})")
+    return width, height, maxval
+
+
+def _plain_problem(data: bytes, offset: int, count: int, maxval: int) -> str | None:
+    """What is wrong with the pixel values of a plain (P2) PGM, if anything."""
+    tokens = re.sub(rb"#[^\n]*", b" ", data[offset:]).split()
+    if len(tokens) < count:
+        return f"truncated PGM: {len(tokens)} of {count} pixels"
+    if not all(t.isdigit() for t in tokens[:count]):
+        return "plain PGM pixel values must be whole numbers"
+    if any(int(t) > maxval for t in tokens[:count]):
+        return f"a pixel value exceeds the maximum value {maxval}"
+    return None
+
+
+def parse_pgm(data: bytes, source: str = "image", field: str = "map.image") -> tuple[int, int, bytes]:
+    """Parse PGM bytes with Pillow; header comments (``# ...``) are allowed between fields.
+
+    The header is checked first, so a header declaring a huge image fails before anything is allocated.
+    """
+    from PIL import Image
+
+    width, height, maxval = _pgm_header(data, source, field)
     count = width * height
-    if magic == b"P5":
-        raw = data[pos + 1 :]  # exactly one whitespace byte ends the header
-        size = 1 if maxval < 256 else 2
-        if len(raw) < count * size:
-            raise MapError(field, source, f"truncated PGM: {len(raw) // size} of {count} pixels")
-        if size == 1:
-            values: list[int] | bytes = raw[:count]
-        else:
-            values = list(struct.unpack(f">{count}H", raw[: 2 * count]))
-    else:
-        tokens = re.sub(rb"#[^\n]*", b" ", data[pos:]).split()
-        if len(tokens) < count:
-            raise MapError(field, source, f"truncated PGM: {len(tokens)} of {count} pixels")
-        try:
-            values = [int(t) for t in tokens[:count]]
-        except ValueError:
-            raise MapError(field, source, "plain PGM pixel values must be whole numbers") from None
-        if any(v > maxval for v in values):
-            raise MapError(field, source, f"a pixel value exceeds the maximum value {maxval}")
-    if maxval == 255 and isinstance(values, bytes):
-        return width, height, bytes(values)
-    return width, height, bytes(round(v * 255 / maxval) for v in values)
+    try:
+        image = Image.open(BytesIO(data), formats=["PPM"])
+        offset = image.tile[0][2]  # where the pixel data starts
+    except (OSError, ValueError, SyntaxError, IndexError) as exc:
+        raise MapError(field, source, f"malformed PGM ({exc})") from None
+    if data[:2] == b"P5" and len(data) - offset < count * (1 if maxval < 256 else 2):
+        got = (len(data) - offset) // (1 if maxval < 256 else 2)
+        raise MapError(field, source, f"truncated PGM: {got} of {count} pixels")
+    if data[:2] == b"P2" and count > (len(data) - offset + 1) // 2:  # each value takes a digit and a space
+        raise MapError(field, source, _plain_problem(data, offset, count, maxval) or "truncated PGM")
+    try:
+        image.load()
+    except (OSError, ValueError, SyntaxError) as exc:
+        problem = _plain_problem(data, offset, count, maxval) if data[:2] == b"P2" else None
+        raise MapError(field, source, problem or f"malformed PGM pixel data ({exc})") from None
+    if image.mode == "L":
+        return width, height, image.tobytes()
+    import numpy as np  # 16-bit images: Pillow scales them to 0..65535
+
+    wide = np.asarray(image, dtype=np.float64)
+    return width, height, np.rint(wide * 255 / 65535).astype(np.uint8).tobytes()
 
 
 # ---------------------------------------------------------------- YAML
@@ -331,31 +354,26 @@ def _make_map(path: Path, resolution: float, origin: tuple, field: str, negate: 
 # ---------------------------------------------------------------- PNG
 
 
-def _chunk(kind: bytes, body: bytes) -> bytes:
-    return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
-
-
 def encode_png(width: int, height: int, rows: list[bytes], *, channels: int = 1, palette: bytes | None = None) -> bytes:
     """A PNG of ``rows`` (top first): 8-bit grey (``channels=1``), RGB (3) or RGBA (4), or palette indices.
 
-    Deterministic: the same pixels give the same bytes (no timestamps, fixed compression level).
+    Encoded by Pillow; deterministic: the same pixels give the same bytes (no timestamps, fixed settings).
     """
+    from PIL import Image
+
     if len(rows) != height:
         raise ValueError(f"{len(rows)} rows for height {height}")
-    colour_type = 3 if palette is not None else {1: 0, 3: 2, 4: 6}[channels]
     row_bytes = width * (1 if palette is not None else channels)
-    raw = bytearray()
     for row in rows:
         if len(row) != row_bytes:
             raise ValueError(f"row of {len(row)} bytes, expected {row_bytes}")
-        raw.append(0)  # filter type None
-        raw.extend(row)
-    parts = [b"\x89PNG\r\n\x1a\n", _chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, colour_type, 0, 0, 0))]
+    mode = "P" if palette is not None else {1: "L", 3: "RGB", 4: "RGBA"}[channels]
+    image = Image.frombytes(mode, (width, height), b"".join(rows))
     if palette is not None:
-        parts.append(_chunk(b"PLTE", palette))
-    parts.append(_chunk(b"IDAT", zlib.compress(bytes(raw), 9)))
-    parts.append(_chunk(b"IEND", b""))
-    return b"".join(parts)
+        image.putpalette(palette, "RGB")
+    out = BytesIO()
+    image.save(out, "PNG", compress_level=9)
+    return out.getvalue()
 
 
 def write_bytes_atomic(data: bytes, output: str | Path) -> None:
