@@ -14,7 +14,7 @@ from test_maps import decode_png
 
 from tabula.model.load import load_case
 from tabula.session import Session
-from tabula.sketch.picture import Poly, Rect, Scene, Text, scene_to_png, scene_to_svg, text_width, wrap
+from tabula.picture import Poly, Rect, Scene, Text, scene_to_png, scene_to_svg, text_width, wrap
 
 SVG = "{http://www.w3.org/2000/svg}"
 HAS_DOT = shutil.which("dot") is not None
@@ -214,7 +214,7 @@ def test_program_picture_svg_and_png(tmp_path, run_cli, spill_session):
 
 
 def test_program_picture_without_graphviz_is_a_clear_error(tmp_path, run_cli, monkeypatch):
-    import tabula.sketch.picture as picture
+    import tabula.picture.automaton as picture
 
     monkeypatch.setattr(picture.shutil, "which", lambda name: None)
     result = run_cli("render", EXAMPLES_DIR / "groceries.json", "--program", "-o", tmp_path / "p.svg")
@@ -227,12 +227,12 @@ def test_program_picture_without_graphviz_is_a_clear_error(tmp_path, run_cli, mo
 
 @pytest.mark.parametrize("name", ["groceries", "spill", "hospital", "tidy"])
 def test_docs_pictures_are_up_to_date(name):
-    """docs/pictures/NAME.svg is what `python -m tabula.sketch.picture --all` draws today."""
-    from tabula.sketch.picture import picture_files
+    """docs/pictures/NAME.svg is what `python tools/regen.py pictures` draws today."""
+    from tabula.commands.render import picture_files
 
     committed = REPO / "docs" / "pictures" / f"{name}.svg"
     fresh = picture_files(EXAMPLES_DIR / f"{name}.json", committed.parent, program=False, png=False)
-    assert committed.read_bytes() == fresh[committed], "run: python -m tabula.sketch.picture --all"
+    assert committed.read_bytes() == fresh[committed], "run: python tools/regen.py pictures"
     for suffix in (".png", "-program.svg"):
         if name != "hospital" or suffix == ".png":
             assert (committed.parent / f"{name}{suffix}").is_file()
@@ -252,8 +252,9 @@ def test_rasteriser_fills_polygons_strokes_lines_and_draws_text():
     assert pixel(10, 10) == (255, 0, 0) and pixel(25, 10) == (255, 255, 255)
     assert pixel(33, 3) == (0, 0, 255) and pixel(48, 18) == (255, 255, 255), "only the triangle's half is filled"
     assert pixel(10, 30) == (0, 128, 0) and pixel(10, 26) == (255, 255, 255)
-    # the 'i' glyph: its dot at row 0 and stem at rows 2-6 of the cell, column 2
-    assert pixel(42, 32) == (0, 0, 0) and pixel(42, 33) == (255, 255, 255) and pixel(42, 36) == (0, 0, 0)
+    # the "i" (Pillow's font, 10 px, a stem about a pixel wide): ink in its box under the green line, white beside it
+    stem = [pixel(x, y) for x in range(40, 40 + int(text_width("i", 1)) + 1) for y in range(33, 40)]
+    assert min(sum(p) for p in stem) < 3 * 170 and pixel(47, 36) == (255, 255, 255)
 
 
 def test_svg_escapes_text():
@@ -266,4 +267,198 @@ def test_wrap_respects_the_width():
     lines = wrap("when someone approaches the aisle say please avoid the spill", text_width("x" * 20, 2), 2)
     assert all(len(line) <= 20 for line in lines) and " ".join(lines).split() == (
         "when someone approaches the aisle say please avoid the spill".split())
-    assert wrap("a" * 45, text_width("x" * 20, 2), 2) == ["a" * 20, "a" * 20, "a" * 5]
+    assert wrap("a" * 45, text_width("a" * 20, 2), 2) == ["a" * 20, "a" * 20, "a" * 5]  # proportional font
+
+
+# ---------------------------------------------------------------- what the pictures show
+
+
+@pytest.fixture(scope="module")
+def drawn(tmp_path_factory) -> dict[str, tuple[ET.Element, "object"]]:
+    """Every example's map picture: the SVG's root and the PNG (as a Pillow image)."""
+    from io import BytesIO
+
+    from PIL import Image
+
+    from tabula.commands.render import picture_files
+
+    out = {}
+    for name in ("groceries", "spill", "hospital", "tidy"):
+        files = picture_files(EXAMPLES_DIR / f"{name}.json", tmp_path_factory.mktemp(name), program=False)
+        svg, png = (next(data for path, data in files.items() if path.suffix == s) for s in (".svg", ".png"))
+        out[name] = (ET.fromstring(svg), Image.open(BytesIO(png)).convert("RGB"))
+    return out
+
+
+EXAMPLE_NAMES = ["groceries", "spill", "hospital", "tidy"]
+MAP_LABELS = ("region-label", "region-objects", "step-caption", "scale-label")
+
+
+def text_box(el: ET.Element) -> tuple[float, float, float, float]:
+    """The box an SVG text element covers: its pinned width, a font size above and below its baseline."""
+    x, y, size = float(el.get("x")), float(el.get("y")), float(el.get("font-size"))
+    width = float(el.get("textLength"))
+    left = x - {"start": 0, "middle": width / 2, "end": width}[el.get("text-anchor", "start")]
+    return left, y - 0.8 * size, left + width, y + 0.2 * size
+
+
+def polyline(el: ET.Element):
+    from shapely.geometry import LineString
+
+    return LineString([tuple(map(float, p.split(","))) for p in el.get("points").split()])
+
+
+@pytest.mark.parametrize("name", EXAMPLE_NAMES)
+def test_svg_and_png_canvases_have_equal_size(drawn, name):
+    root, png = drawn[name]
+    assert png.size == (int(root.get("width")), int(root.get("height")))
+
+
+@pytest.mark.parametrize("name", EXAMPLE_NAMES)
+def test_map_labels_are_inside_the_map_and_off_the_sketch_lines(drawn, name):
+    from shapely.geometry import box
+
+    root, _ = drawn[name]
+    (border,) = find(root, "rect", "map-border")
+    frame = box(float(border.get("x")), float(border.get("y")), float(border.get("x")) + float(border.get("width")),
+                float(border.get("y")) + float(border.get("height")))
+    lines = [polyline(p).buffer(float(p.get("stroke-width")) / 2) for p in find(root, "polyline", "sketch")]
+    labels = [(t.text, box(*text_box(t))) for cls in MAP_LABELS for t in find(root, "text", cls)]
+    assert len(labels) >= 6
+    for text, shape in labels:
+        assert frame.contains(shape), f"{text!r} reaches outside the map"
+        assert not any(shape.intersects(line) for line in lines), f"{text!r} is drawn over a sketch line"
+    for i, (text, shape) in enumerate(labels):
+        for other, second in labels[i + 1 :]:
+            assert shape.intersection(second).area < 1.0, f"{text!r} overlaps {other!r}"
+
+
+@pytest.mark.parametrize("name", EXAMPLE_NAMES)
+def test_png_draws_the_labels_where_the_svg_puts_them(drawn, name):
+    root, png = drawn[name]
+    for el in find(root, "text", "region-label"):
+        x0, y0, x1, y1 = text_box(el)
+        inside = png.crop((round(x0), round(y0), round(x1), round(y1))).convert("L")
+        assert inside.getextrema()[0] < 90, f"no dark ink where {el.text!r} should be"
+        left = png.crop((round(x0) - 14, round(y0) + 4, round(x0) - 4, round(y1) - 4)).convert("L")
+        right = png.crop((round(x1) + 4, round(y0) + 4, round(x1) + 14, round(y1) - 4)).convert("L")
+        # just outside the text's box there is no black ink (walls are dark grey, (60, 60, 66))
+        assert left.getextrema()[0] > 40 and right.getextrema()[0] > 40, f"{el.text!r} is wider in the PNG"
+
+
+def region_fill_points(root: ET.Element):
+    """Per ordinary region: its fill colour and opacity and a point well inside it, clear of labels, lines, marks."""
+    from shapely.geometry import Point, Polygon, box
+
+    taken = [box(*text_box(t)).buffer(4) for t in root.iter(f"{SVG}text")]
+    taken += [polyline(p).buffer(8) for p in root.iter(f"{SVG}polyline")]
+    taken += [Point(float(c.get("cx")), float(c.get("cy"))).buffer(float(c.get("r")) + 4)
+              for c in root.iter(f"{SVG}circle")]
+    for el in find(root, "polygon", "region"):
+        if el.get("data-avoid"):
+            continue
+        shape = Polygon([tuple(map(float, p.split(","))) for p in el.get("points").split()]).buffer(-6)
+        x0, y0, x1, y1 = shape.bounds
+        for k in range(400):
+            p = Point(x0 + (x1 - x0) * ((k % 20) + 0.5) / 20, y0 + (y1 - y0) * ((k // 20) + 0.5) / 20)
+            if shape.contains(p) and not any(t.contains(p) for t in taken):
+                fill = tuple(int(el.get("fill")[i : i + 2], 16) for i in (1, 3, 5))
+                yield el.get("data-region"), fill, float(el.get("fill-opacity", "1")), p
+                break
+
+
+@pytest.mark.parametrize("name", EXAMPLE_NAMES)
+def test_png_fills_each_region_with_its_colour(drawn, name):
+    from tabula.sketch.maps import MAP_COLOURS
+
+    root, png = drawn[name]
+    points = list(region_fill_points(root))
+    assert len(points) >= 4
+    for region, fill, alpha, p in points:
+        assert 0 < alpha < 1
+        got = png.getpixel((int(p.x), int(p.y)))
+        blends = [tuple(round((1 - alpha) * m + alpha * f) for m, f in zip(ground, fill)) for ground in MAP_COLOURS]
+        assert any(max(abs(a - b) for a, b in zip(got, blend)) <= 2 for blend in blends), (
+            f"{region} at {p}: {got} is not its fill {fill} over the map")
+
+
+def test_text_is_as_wide_in_the_png_as_the_layout_measures():
+    from io import BytesIO
+
+    from PIL import Image
+
+    for text, bold in (("beverages_section", False), ("Recording 2: a branch at step 3", True)):
+        scene = Scene(width=420, height=40, items=[Text(10, 28, text, size=2, bold=bold)])
+        columns = Image.open(BytesIO(scene_to_png(scene))).convert("L").point(lambda v: 255 if v < 160 else 0)
+        x0, _, x1, _ = columns.getbbox()
+        assert abs((x1 - x0) - text_width(text, 2, bold)) <= 3
+        (el,) = ET.fromstring(scene_to_svg(scene)).iter(f"{SVG}text")
+        assert float(el.get("textLength")) == pytest.approx(text_width(text, 2, bold), abs=0.01)
+
+
+def test_characters_the_font_lacks_are_replaced():
+    from tabula.picture.text import printable
+
+    assert printable("a → b — c") == "a -> b - c"
+    assert printable("café “ok”") == "cafe “ok”"
+    assert printable("水") == "?"
+
+
+def test_the_font_draws_every_character_kept():
+    """Each character :func:`printable` keeps has a glyph (is not drawn as the font's missing-glyph box)."""
+    from PIL import Image, ImageDraw
+
+    from tabula.picture.text import SUPPORTED, font
+
+    face = font(1)
+
+    def ink(ch: str) -> bytes:
+        image = Image.new("L", (80, 80), 0)
+        ImageDraw.Draw(image).text((10, 10), ch, font=face, fill=255)
+        return image.tobytes()
+
+    missing = ink("\ue000")
+    assert [ch for ch in sorted(SUPPORTED) if ch != " " and ink(ch) == missing] == []
+
+
+def test_label_placer_keeps_clear_of_lines_and_inside_its_area():
+    from shapely.geometry import LineString
+
+    from tabula.picture.labels import Box, LabelPlacer
+
+    line = LineString([(0, 50), (200, 50)])
+    placer = LabelPlacer(Box(0, 0, 200, 100), line.buffer(3))
+    first = placer.place(60, 20, (100, 50))
+    assert not first.geometry().intersects(line.buffer(3)) and abs(first.cy - 50) <= 25
+    second = placer.place(60, 20, (100, 50))
+    assert not second.overlaps(first) and not second.geometry().intersects(line.buffer(3))
+    edge = placer.place(60, 20, (195, 5))
+    assert edge.x1 <= 200 and edge.y0 >= 0, "a label near the edge is moved inside"
+    huge = placer.place(500, 20, (100, 90))
+    assert huge.x0 == 0 and huge.y1 <= 100, "no clear place: clamped inside the area"
+
+
+def test_picture_layer_does_not_reach_up():
+    """tabula.picture may import model, sketch, synthesis results and program, never session, verify or commands."""
+    import ast
+
+    for path in sorted((REPO / "tabula" / "picture").glob("*.py")) + [REPO / "tabula" / "sketch" / "maps.py"]:
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            for name in names:
+                assert not name.startswith(("tabula.session", "tabula.verify", "tabula.commands", "tabula.cli",
+                                            "tabula.feedback", "tabula.bench")), f"{path.name} imports {name}"
+                if path.name == "maps.py":
+                    assert not name.startswith("tabula.picture"), "the sketch layer does not import pictures"
+
+
+def test_halos_are_drawn_behind_their_labels_and_the_font_is_embedded(spill_svg):
+    children = list(spill_svg)
+    labels = find(spill_svg, "text", "region-label")
+    for label in labels:
+        behind = children[children.index(label) - 1]
+        assert classes(behind) == {"halo"} and behind.text == label.text and behind.get("x") == label.get("x")
+        assert behind.get("stroke") == behind.get("fill") == "#ffffff"
+    (style,) = spill_svg.iter(f"{SVG}style")
+    assert "@font-face" in style.text and "font/ttf;base64," in style.text

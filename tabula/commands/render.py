@@ -40,11 +40,20 @@ def _format(args: argparse.Namespace) -> str:
     return suffix
 
 
+def case_results(session, program=None, note: str | None = None):
+    """What the session synthesized, as a case picture takes it."""
+    from tabula.picture import CaseResults, RecordingResult
+
+    recordings = tuple(RecordingResult(o.index, o.waypoints, o.result) for o in session.outcomes)
+    return CaseResults(world=session.world, recordings=recordings, program=program, note=note)
+
+
 def run(args: argparse.Namespace) -> int:
     from tabula.errors import InputError
     from tabula.model.load import load_case
+    from tabula.picture import case_picture, program_picture
+    from tabula.session import Session
     from tabula.sketch.geometry import validate_case_geometry
-    from tabula.sketch.picture import case_scene, program_picture, scene_to_png, scene_to_svg
 
     fmt = _format(args)
     if args.program and args.no_trace:
@@ -53,27 +62,55 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("output", None, "a PNG picture needs -o FILE.png (or stdout redirected to a file)")
     path = Path(args.case)
     case = load_case(path)
-    occupancy = validate_case_geometry(case, path.parent)
-    session = None
-    if not args.no_trace:
-        from tabula.session import Session
-
-        session = Session.from_case(case, backend=args.backend)
-    program = session.program if session is not None else None
-    failed = session.failed if session is not None else None
+    if args.no_trace:
+        _write(case_picture(case, validate_case_geometry(case, path.parent), None, fmt), args.output)
+        return 0
+    session = Session.from_case(case, path.parent, backend=args.backend)  # validates the geometry first
+    program = session.program
     if args.program:
         if program is None:
-            print(_failure(failed), file=sys.stderr)
+            print(_failure(session.failed), file=sys.stderr)
             return 1
         data: bytes | str = program_picture(program, fmt)
     else:
-        scene = case_scene(case, occupancy, session=session, program=program)
-        data = scene_to_svg(scene) if fmt == "svg" else scene_to_png(scene)
+        data = case_picture(case, session.bounds, case_results(session, program), fmt)
     _write(data, args.output)
-    if failed is not None:
-        print(_failure(failed), file=sys.stderr)
+    if session.failed is not None:
+        print(_failure(session.failed), file=sys.stderr)
         return 1
     return 0
+
+
+def picture_files(case_path: Path, out_dir: Path, *, program: bool = True, png: bool = True,
+                  backend: str = "astar") -> dict[Path, bytes]:
+    """Every picture of one case (map picture, program automaton; SVG and PNG), by output path; nothing is written.
+
+    A program that cannot be assembled, or a recording without an admissible trace, is shown as a note.
+    """
+    from tabula.errors import InputError
+    from tabula.model.load import load_case
+    from tabula.picture import case_picture, program_picture
+    from tabula.session import Session
+
+    case = load_case(case_path)
+    session = Session.from_case(case, case_path.parent, backend=backend)
+    note, prog = None, None
+    try:
+        prog = session.program
+    except InputError as exc:
+        note = f"no program: {exc}"
+    if session.failed is not None:
+        note = f"recording {session.failed.index + 1} has no admissible trace: {session.failed.result.reason}"
+    results = case_results(session, prog, note)
+    stem = case_path.stem
+    files = {out_dir / f"{stem}.svg": case_picture(case, session.bounds, results, "svg").encode("utf-8")}  # type: ignore[union-attr]
+    if png:
+        files[out_dir / f"{stem}.png"] = case_picture(case, session.bounds, results, "png")  # type: ignore[assignment]
+    if program and prog is not None:
+        files[out_dir / f"{stem}-program.svg"] = program_picture(prog, "svg")
+        if png:
+            files[out_dir / f"{stem}-program.png"] = program_picture(prog, "png")
+    return files
 
 
 def _failure(failed) -> str:
@@ -84,7 +121,7 @@ def _failure(failed) -> str:
 
 def _write(data: bytes | str, output: str | None) -> None:
     from tabula.commands.output import emit
-    from tabula.sketch.maps import write_bytes_atomic
+    from tabula.files import write_bytes_atomic
 
     if isinstance(data, str):
         emit(data, output)
@@ -93,4 +130,4 @@ def _write(data: bytes | str, output: str | None) -> None:
         sys.stdout.buffer.write(data)
         sys.stdout.buffer.flush()
     else:
-        write_bytes_atomic(data, output)
+        write_bytes_atomic(data, output, "output")
