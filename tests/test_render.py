@@ -462,3 +462,17 @@ def test_halos_are_drawn_behind_their_labels_and_the_font_is_embedded(spill_svg)
         assert behind.get("stroke") == behind.get("fill") == "#ffffff"
     (style,) = spill_svg.iter(f"{SVG}style")
     assert "@font-face" in style.text and "font/ttf;base64," in style.text
+
+
+def test_a_label_too_wide_for_its_region_goes_onto_open_floor():
+    from shapely.geometry import box
+
+    from tabula.picture.labels import Box, LabelPlacer
+
+    region, other = box(80, 40, 120, 60), box(0, 0, 200, 30)
+    placer = LabelPlacer(Box(0, 0, 200, 100))
+    placed = placer.place(80, 16, (100, 50), within=region, floor=region.union(other))
+    assert not placed.geometry().intersects(region.union(other)), "crosses no region's outline"
+    assert abs(placed.cy - 50) <= 30, "and stays near its region"
+    centred = LabelPlacer(Box(0, 0, 200, 100)).place(80, 16, (100, 50), within=region)
+    assert region.contains(centred.geometry().centroid), "without a floor it is centred in its region"

@@ -6,6 +6,8 @@ clear of the sketch lines and of the labels placed before it, inside its region 
 
 from __future__ import annotations
 
+import shapely
+
 from tabula.model.case import Case
 from tabula.model.world import World
 from tabula.picture.labels import Box, LabelPlacer
@@ -98,6 +100,7 @@ def step_marks(steps: list[Step], world: World, polygons: dict, boxes: dict[str,
     """A numbered circle per step, with its actions, stacked under its region's label."""
     items: list[Item] = []
     below = dict(boxes)
+    floor = shapely.union_all([p.buffer(1) for p in polygons.values()]) if polygons else None
     for step in steps:
         region = world.region_of(step.location) if step.location in world else step.location
         if region not in below:
@@ -106,7 +109,7 @@ def step_marks(steps: list[Step], world: World, polygons: dict, boxes: dict[str,
         w = 2 * RADIUS + (6 + text_width(caption, SIZE) if caption else 0) + 2 * PAD
         h = 2 * RADIUS + 2 * PAD
         prefer = (boxes[region].cx, below[region].y1 + 2 + h / 2)
-        below[region] = placer.place(w, h, prefer, within=polygons.get(region), up_cost=2.5)
+        below[region] = placer.place(w, h, prefer, within=polygons.get(region), up_cost=2.5, floor=floor)
         items.extend(_step_mark(step, caption, below[region]))
     return items
 

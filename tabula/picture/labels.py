@@ -3,7 +3,8 @@
 A label is a box of known size that would like its centre at a preferred point. The placer tries
 positions on a grid around that point, nearest first, and takes the first one that lies inside the
 frame and clear of the drawn lines and the labels already placed — preferring, in turn, a box wholly
-inside the label's own region, a box centred in it, and then any clear box. Only when none is clear
+inside the label's own region, (for steps) a box on open floor that crosses no region's outline, a box
+centred in its region, and then any clear box. Only when none is clear
 does it fall back to the preferred point, moved inside the frame. The choice is deterministic.
 """
 
@@ -91,6 +92,7 @@ class LabelPlacer:
         self.placed.append(box)
 
     def _clear(self, x0: np.ndarray, y0: np.ndarray, w: float, h: float, use_zones: bool) -> np.ndarray:
+        """Which candidate boxes lie inside the area, clear of the labels placed, the lines and the zones."""
         a = self.area
         ok = (x0 >= a.x0) & (y0 >= a.y0) & (x0 + w <= a.x1) & (y0 + h <= a.y1)
         for p in self.placed:
@@ -102,25 +104,35 @@ class LabelPlacer:
                 ok[idx] = ~shapely.intersects(geom, boxes[idx])
         return ok
 
+    def _passes(self, ok: np.ndarray, boxes: np.ndarray, centres: tuple, within, floor) -> list[np.ndarray]:
+        """The candidates of each pass, best first: inside ``within``, off ``floor``, centred in ``within``, clear."""
+        if within is None:
+            return [ok]
+        shapely.prepare(within)
+        idx = np.flatnonzero(ok)
+        inside, off, centred = np.zeros_like(ok), np.zeros_like(ok), np.zeros_like(ok)
+        inside[idx] = shapely.contains(within, boxes[idx])
+        centred[idx] = shapely.contains_xy(within, centres[0][idx], centres[1][idx])
+        if floor is None:
+            return [inside, centred, ok]
+        shapely.prepare(floor)
+        off[idx] = ~shapely.intersects(floor, boxes[idx])
+        return [inside, off, centred, ok]
+
     def place(self, w: float, h: float, prefer: tuple[float, float], within=None, use_zones: bool = True,
-              up_cost: float = 1.0) -> Box:
+              up_cost: float = 1.0, floor=None) -> Box:
         """A clear ``w`` x ``h`` box near ``prefer`` (its centre), inside ``within`` (a polygon) if possible.
 
-        ``up_cost`` > 1 makes moving up dearer than moving down (steps stay under their region's name).
+        With ``floor`` (the regions, as one geometry), a box that cannot lie inside ``within`` goes where
+        it crosses no region's outline, before one merely centred in ``within``. ``up_cost`` > 1 makes
+        moving up dearer than moving down (steps stay under their region's name).
         """
         offsets = _ordered(self.grid, up_cost)
         x0 = prefer[0] - w / 2 + offsets[:, 0]
         y0 = prefer[1] - h / 2 + offsets[:, 1]
         ok = self._clear(x0, y0, w, h, use_zones)
-        passes = [ok]
-        if within is not None:
-            shapely.prepare(within)
-            idx = np.flatnonzero(ok)
-            centred, inside = np.zeros_like(ok), np.zeros_like(ok)
-            centred[idx] = shapely.contains_xy(within, x0[idx] + w / 2, y0[idx] + h / 2)
-            inside[idx] = shapely.contains(within, shapely.box(x0[idx], y0[idx], x0[idx] + w, y0[idx] + h))
-            passes = [inside, centred, ok]
-        for candidates in passes:
+        boxes = shapely.box(x0, y0, x0 + w, y0 + h)
+        for candidates in self._passes(ok, boxes, (x0 + w / 2, y0 + h / 2), within, floor):
             hits = np.flatnonzero(candidates)
             if len(hits):
                 i = int(hits[0])

@@ -148,12 +148,17 @@ def _text(canvas: Image.Image, item: Text) -> None:
 
 
 def _raster(canvas: Image.Image, item: Raster) -> None:
-    """The indexed image stretched over its rectangle, pixels kept sharp."""
+    """The indexed image stretched over its rectangle, pixels kept sharp.
+
+    It is resampled to canvas pixels first, then blown up by SCALE, so scaling down again gives back
+    exactly those pixels: crisp walls, not edges blurred between map pixels.
+    """
     image = Image.fromarray(item.pixels, "P")
     image.putpalette(b"".join(bytes(c) for c in item.palette), "RGB")
-    x0, y0 = round(item.x * SCALE), round(item.y * SCALE)
-    size = (max(1, round(item.w * SCALE)), max(1, round(item.h * SCALE)))
-    canvas.paste(image.convert("RGB").resize(size, Image.Resampling.NEAREST), (x0, y0))
+    size = (max(1, round(item.w)), max(1, round(item.h)))
+    sharp = image.convert("RGB").resize(size, Image.Resampling.NEAREST)
+    big = sharp.resize((size[0] * SCALE, size[1] * SCALE), Image.Resampling.NEAREST)
+    canvas.paste(big, (round(item.x) * SCALE, round(item.y) * SCALE))
 
 
 def _poly(canvas: Image.Image, item: Poly) -> None:
