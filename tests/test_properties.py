@@ -18,10 +18,11 @@ from tabula.model.program import START, Program, ProgramState, RecordingPart, Tr
 from tabula.program.simulate import StepGraph
 from tabula.verify import parse_property
 from tabula.verify.configs import ConfigGraph
-from tabula.verify.properties import (
+from tabula.verify.ltl import (
     Always, And, Atom, AtomEvaluator, Const, Eventually, Iff, Implies, Next, Not, Or, PropertyError, Until,
-    check_property,
+    check_property, children,
 )
+from tabula.verify.ltl.nnf import FALSE, TRUE, NAnd, NLit, NNext, NOr, NRelease, NUntil, nnf, untils
 
 
 @pytest.fixture(scope="module")
@@ -153,6 +154,40 @@ def test_unknown_names_are_rejected_when_names_are_known(home):
     parse_property("at(kitchen)", home, names={"kitchen"})
 
 
+# ---------------------------------------------------------------- negation normal form
+
+
+def test_children_are_the_direct_subformulas(home):
+    put, grab = (Atom("action", n, text=n) for n in ("put", "grab"))
+    assert children(Until(put, Not(grab))) == (put, Not(grab))
+    assert children(Always(put)) == (put,) and children(put) == () and children(Const(True)) == ()
+
+
+def test_nnf_pushes_negation_to_the_atoms(home):
+    put, grab = (Atom("action", n, text=n) for n in ("put", "grab"))
+    assert nnf(Always(put)) == NRelease(FALSE, NLit(put, True))
+    assert nnf(Always(put), positive=False) == NUntil(TRUE, NLit(put, False))
+    assert nnf(Not(And(put, Next(grab)))) == NOr(NLit(put, False), NNext(NLit(grab, False)))
+    assert nnf(Implies(put, grab)) == NOr(NLit(put, False), NLit(grab, True))
+    assert nnf(Until(put, grab), positive=False) == NRelease(NLit(put, False), NLit(grab, False))
+    assert nnf(Or(Const(True), Const(False)), positive=False) == NAnd(FALSE, TRUE)
+
+
+def test_nnf_nodes_are_equal_by_structure_and_ordered_by_their_text(home):
+    put = Atom("action", "put", text="put")
+    a, b = nnf(Eventually(put)), NUntil(TRUE, NLit(put, True))
+    assert a == b and hash(a) == hash(b) and a is not b
+    assert a.key == f"('U', ('T',), ('lit', {put!r}, True))"
+    assert a != NRelease(TRUE, NLit(put, True)) and NLit(put, True) != NLit(put, False)
+
+
+def test_untils_are_listed_once_in_preorder(home):
+    put, grab, say = (Atom("action", n, text=n) for n in ("put", "grab", "say"))
+    f = nnf(And(Until(put, Eventually(grab)), Eventually(grab)))
+    assert untils(f) == [NUntil(NLit(put, True), NUntil(TRUE, NLit(grab, True))), NUntil(TRUE, NLit(grab, True))]
+    assert untils(nnf(Always(say))) == []
+
+
 # ---------------------------------------------------------------- semantics
 
 
@@ -214,6 +249,17 @@ def test_event_postconditions_change_the_state(home):
     assert check(prog, home, "always (put -> carrying(toy))").holds
     configs = ConfigGraph(StepGraph(prog, home))
     assert not configs.failures  # put(toy) is safe: the toy was received
+
+
+@pytest.mark.parametrize("text, configs, loop_start, events", [
+    ("!(always eventually grab & always eventually put)", (0, 1, 3, 4, 5, 6), 2, ("approach",)),
+    ("always (grab -> next !carrying)", (0, 1, 3, 4, 5, 6, 3, 4), 4, ("approach",)),
+    ("eventually grab", (0, 2), 1, ("-",)),
+])
+def test_counterexamples_are_fixed_lassos(home, text, configs, loop_start, events):
+    # the lasso is the first accepting component in breadth-first order, entered by a shortest prefix
+    cx = check(GROCERIES, home, text).counterexample
+    assert (cx.configs, cx.loop_start, cx.events) == (configs, loop_start, events)
 
 
 # ---------------------------------------------------------------- an independent oracle

@@ -20,7 +20,7 @@ from tabula.program.simulate import StepGraph
 from tabula.verify import parse_property, verify_session
 from tabula.verify.configs import ConfigGraph
 from tabula.verify.promela import SAFETY, export_promela, run_spin, spin_available
-from tabula.verify.properties import check_property
+from tabula.verify.ltl import check_property
 from tabula.verify.safety import check_safety
 
 pytestmark = pytest.mark.skipif(not spin_available(), reason="spin and gcc are needed (apt-get install spin gcc)")

@@ -30,7 +30,7 @@ from tabula.model.program import START, Program, ProgramState, Transition
 __all__ = [
     "RobotState", "Position", "StepGraph", "SimStep", "Simulation", "DEFAULT_STEPS", "event_token", "parse_events",
     "initial_state", "apply_action", "apply_event", "failed_preconditions", "state_dict", "show_value", "simulate",
-    "check_program", "decide", "NO_EVENT",
+    "check_program", "decide", "NO_EVENT", "token_key", "bind_conditions", "script_token",
 ]
 
 DEFAULT_STEPS = 50
@@ -51,8 +51,9 @@ def initial_state(domain: Domain, start: str) -> RobotState:
     return tuple(start if v.name == domain.location_variable else v.initial for v in domain.state)
 
 
-def _bind(domain: Domain, name: str, args: tuple, conditions: dict) -> list[tuple[int, bool | str]]:
-    """Conditions as (variable index, value), parameter references bound to ``args`` (holes skipped)."""
+def bind_conditions(domain: Domain, name: str, args: tuple, conditions: dict) -> list[tuple[int, bool | str]]:
+    """The pre- or postconditions of action ``name`` called with ``args``, as (variable index, value): parameter
+    references are bound to the arguments, and a condition on an argument that is a hole is left out."""
     schema = domain.action(name)
     index = {v.name: i for i, v in enumerate(domain.state)}
     binding = {p.name: a for p, a in zip(schema.params, args)}
@@ -71,7 +72,7 @@ def failed_preconditions(domain: Domain, action: GroundAction, state: RobotState
     """The preconditions of ``action`` that ``state`` breaks, in words (empty when it may run)."""
     schema = domain.action(action.action)
     failed = []
-    for i, value in _bind(domain, action.action, action.args, schema.preconditions):
+    for i, value in bind_conditions(domain, action.action, action.args, schema.preconditions):
         have = state[i]
         if have is not None and have != value:
             failed.append(f"{domain.state[i].name} = {show_value(value)} (it is {show_value(have)})")
@@ -81,7 +82,7 @@ def failed_preconditions(domain: Domain, action: GroundAction, state: RobotState
 def apply_action(domain: Domain, action: GroundAction, state: RobotState) -> RobotState:
     """The state after ``action``: its postconditions overwrite the variables they name."""
     schema = domain.action(action.action)
-    return _overwrite(state, _bind(domain, action.action, action.args, schema.postconditions))
+    return _overwrite(state, bind_conditions(domain, action.action, action.args, schema.postconditions))
 
 
 def _overwrite(state: RobotState, post) -> RobotState:
@@ -98,7 +99,8 @@ def apply_event(domain: Domain, event: ActionCall, state: RobotState) -> RobotSt
     """The state after an event: the trigger's postconditions, if the domain gives it any."""
     if event.action not in domain.actions_by_name:
         return state
-    return _overwrite(state, _bind(domain, event.action, event.args, domain.action(event.action).postconditions))
+    post = domain.action(event.action).postconditions
+    return _overwrite(state, bind_conditions(domain, event.action, event.args, post))
 
 
 def show_value(value: bool | str | None) -> str:
@@ -131,8 +133,10 @@ def event_token(event: ActionCall) -> str:
     return name + ":" + ":".join("_" if isinstance(a, Hole) else a for a in event.args)  # type: ignore[misc]
 
 
-def _token_key(token: str) -> str:
-    """Normal form of a token for matching: lower case, ``hear "yes"`` = ``hear:yes``, ``when_approach`` = ``approach``."""
+def token_key(token: str) -> str:
+    """The normal form two event tokens match by: lower case, blanks collapsed, ``hear "yes"`` = ``hear:yes``,
+    ``when_approach`` = ``approach``. Script tokens, the events of transitions (through :func:`event_token`)
+    and ``event(...)`` atoms of properties are all compared in this form."""
     text = token.strip()
     m = re.fullmatch(r"(?is)\s*(hear|say)\s*(?::|\s)\s*(.*)", text)
     if m:
@@ -330,8 +334,8 @@ def decide(graph: StepGraph, state_id: str, script: list[str]) -> tuple[int, lis
             n = int(token.strip()[1:])
             match = [outs[n - 1]] if 1 <= n <= len(outs) else []
         else:
-            key = _token_key(token)
-            match = [i for i in guarded if _token_key(event_token(graph.transition(i).event)) == key]  # type: ignore[arg-type]
+            key = token_key(token)
+            match = [i for i in guarded if token_key(event_token(graph.transition(i).event)) == key]  # type: ignore[arg-type]
         if match:
             return graph.move_position(match[0]), notes
         notes.append(f"ignored event {token!r}: not awaited at {graph.states[state_id].location} ({state_id})")
@@ -349,8 +353,8 @@ def script_token(graph: StepGraph, state_id: str, chosen: int) -> str | None:
         return NO_EVENT
     t = graph.transition(p.transition)  # type: ignore[arg-type]
     if t.event is not None:
-        key = _token_key(event_token(t.event))
-        first = next(i for i in guarded if _token_key(event_token(graph.transition(i).event)) == key)  # type: ignore[arg-type]
+        key = token_key(event_token(t.event))
+        first = next(i for i in guarded if token_key(event_token(graph.transition(i).event)) == key)  # type: ignore[arg-type]
         if first == p.transition:
             return event_token(t.event)
     first_to = next(i for i in graph.outgoing[state_id] if graph.transition(i).target == t.target)

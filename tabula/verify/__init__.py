@@ -17,9 +17,8 @@ from tabula.model import Domain, World
 from tabula.model.program import Program
 from tabula.program.simulate import StepGraph
 from tabula.verify.configs import ConfigGraph, PathStep
-from tabula.verify.properties import (
-    Counterexample, Property, PropertyError, PropertyResult, check_property, known_names, parse_property,
-)
+from tabula.verify.ltl import Counterexample, Property, PropertyError, PropertyResult, check_property, parse_property
+from tabula.verify.ltl.parser import known_names
 from tabula.verify.safety import SafetyResult, Violation, check_safety
 from tabula.verify.structure import Finding, check_structure
 

@@ -11,10 +11,21 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from typing import Sequence
 
 from tabula.program.simulate import Position, RobotState, StepGraph, event_token, script_token, show_value
 
-__all__ = ["Config", "ConfigGraph", "PathStep", "explore"]
+__all__ = ["Config", "ConfigGraph", "PathStep", "explore", "path_from_parents"]
+
+
+def path_from_parents(parent: Sequence[int | None], node: int) -> list[int]:
+    """The path from the root of a breadth-first tree to ``node``, given each node's parent (None at the root)."""
+    path = []
+    current: int | None = node
+    while current is not None:
+        path.append(current)
+        current = parent[current]
+    return path[::-1]
 
 
 @dataclass(frozen=True)
@@ -90,12 +101,7 @@ class ConfigGraph:
 
     def path_to(self, c: int) -> list[int]:
         """A shortest configuration path from the start to ``c``."""
-        path = []
-        node: int | None = c
-        while node is not None:
-            path.append(node)
-            node = self.parent[node]
-        return path[::-1]
+        return path_from_parents(self.parent, c)
 
     def describe_path(self, configs: list[int]) -> list[PathStep]:
         return [PathStep(i, self.position(c), self.after[c], self.failures.get(c, ())) for i, c in enumerate(configs)]

@@ -28,9 +28,10 @@ from typing import Sequence
 
 from tabula.errors import TabulaError
 from tabula.model import World
-from tabula.program.simulate import StepGraph, _bind
-from tabula.verify.properties import (
+from tabula.program.simulate import StepGraph, bind_conditions
+from tabula.verify.ltl import (
     Always, And, Atom, AtomEvaluator, Const, Eventually, Formula, Iff, Implies, Next, Not, Or, Property, Until,
+    children,
 )
 
 __all__ = ["SpinError", "PromelaModel", "export_promela", "run_spin", "spin_available", "SAFETY"]
@@ -73,7 +74,7 @@ class _Exporter:
                     continue
                 schema = self.domain.action(call.action)
                 for conds in (schema.preconditions, schema.postconditions):
-                    for _, value in _bind(self.domain, call.action, call.args, conds):
+                    for _, value in bind_conditions(self.domain, call.action, call.args, conds):
                         if isinstance(value, str):
                             values.append(value)
         for value in sorted(set(values)):
@@ -127,7 +128,7 @@ class _Exporter:
             return 0
         if isinstance(f, Next):
             return self.depth(f.f, j + 1)
-        return max(self.depth(child, j) for child in f.__dict__.values())
+        return max(self.depth(child, j) for child in children(f))
 
     def ltl(self, f: Formula, k: int, j: int = 0) -> str:
         if isinstance(f, Const):
@@ -196,7 +197,7 @@ class _Exporter:
 
     def assign(self, call) -> list[str]:
         schema = self.domain.action(call.action)
-        return [f"{self.var(i)} = {self._code(value)}" for i, value in _bind(self.domain, call.action, call.args,
+        return [f"{self.var(i)} = {self._code(value)}" for i, value in bind_conditions(self.domain, call.action, call.args,
                                                                           schema.postconditions)]
 
     def step_body(self, pid: int, q: int, kmax: int) -> str:
@@ -217,7 +218,7 @@ class _Exporter:
                 parts.extend(self.assign(p.event))
             schema = self.domain.action(p.action.action)  # type: ignore[union-attr]
             pre = [f"({self.var(i)} == {self.code(None)} || {self.var(i)} == {self._code(value)})"
-                   for i, value in _bind(self.domain, p.action.action, p.action.args, schema.preconditions)]  # type: ignore[union-attr]
+                   for i, value in bind_conditions(self.domain, p.action.action, p.action.args, schema.preconditions)]  # type: ignore[union-attr]
             parts.append(f"bad = !({' && '.join(pre)})" if pre else "bad = 0")
             parts.extend(self.assign(p.action))
         parts.append(f"pos = {q}")
