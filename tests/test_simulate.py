@@ -11,14 +11,15 @@ import pytest
 
 from conftest import REFERENCE_CASES
 from reference_hints import REFERENCE_HINTS
+from tabula.audit import verify_session
 from tabula.errors import InputError
 from tabula.model import ActionCall, GroundAction, Speech
 from tabula.model.load import load_case, load_domain
 from tabula.model.program import START, Program, ProgramState, RecordingPart, Transition
 from tabula.program.render import render_json
-from tabula.program.simulate import parse_events, simulate
+from tabula.program.simulate import parse_events, simulate, token_key
 from tabula.session import Session
-from tabula.verify import verify_program, verify_session
+from tabula.verify import verify_program
 
 
 @lru_cache(maxsize=None)
@@ -98,10 +99,29 @@ def test_broken_preconditions_are_marked():
                    recordings=(RecordingPart(index=0, kind="main", start="home base", source=START, visits=("a",)),))
     sim = simulate(prog, home())
     assert sim.steps[2].failed == ('carryingItem = toy (it is "")',)
+    assert sim.failed and '      !! precondition fails: carryingItem = toy (it is "")' in sim.as_text().splitlines()
 
 
 def test_parse_events():
     assert parse_events(["approach,hear:yes", ' hear:"a, b" ,, -']) == ("approach", "hear:yes", 'hear:"a, b"', "-")
+
+
+def test_token_key_is_the_form_events_match_in():
+    assert token_key('hear "Yes  Please"') == token_key("HEAR:yes please") == "hear:yes please"
+    assert token_key(" when_approach ") == token_key("approach") == "approach"
+    assert token_key("say 'go home'") == "hear:go home" and token_key("receive:toy") == "receive:toy"
+
+
+def test_a_simulation_prints_itself():
+    sim = run("T8_groceries_conditional", ["approach", "hear:nothing"], steps=2)
+    assert not sim.failed
+    text = sim.as_text().splitlines()
+    assert text[0].split() == ["step", "action", "event", "at", "robot", "state", "after", "the", "step"]
+    assert text[2].split()[:4] == ["1", "moveTo(groceries)", "approach", "groceries"]
+    assert text[-2:] == ["end: stopped after 2 steps (the step limit)", "unused events: hear:nothing"]
+    data = sim.as_json()
+    assert list(data) == ["steps", "end", "message", "actions", "unused_events"]
+    assert data["actions"] == list(sim.actions) and data["unused_events"] == ["hear:nothing"]
 
 
 def test_negative_step_limit_is_bad_input():

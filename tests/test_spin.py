@@ -14,10 +14,11 @@ from functools import lru_cache
 import pytest
 
 from conftest import EXAMPLES
+from tabula.audit import verify_session
 from tabula.model import ActionCall, GroundAction, Speech
 from tabula.model.program import START, Program, ProgramState, RecordingPart, Transition
 from tabula.program.simulate import StepGraph
-from tabula.verify import parse_property, verify_session
+from tabula.verify import parse_property
 from tabula.verify.configs import ConfigGraph
 from tabula.verify.promela import SAFETY, export_promela, run_spin, spin_available
 from tabula.verify.ltl import check_property
@@ -148,6 +149,16 @@ def test_spin_agrees_on_every_example(path):
     verdicts = run_spin(model)
     assert verdicts[SAFETY] == report.safety.ok
     assert [verdicts[f"p{i}"] for i in range(len(texts))] == [r.holds for r in report.properties]
+
+
+def test_spin_cross_check_returns_the_agreed_verdicts():
+    from tabula.verify.crosscheck import spin_cross_check
+
+    session = example_session(next(p for p in EXAMPLES if p.stem == "groceries"))
+    report = verify_session(session, ["always (put -> carrying)", "eventually moveTo(home base)"])
+    model = export_promela(report.configs.steps, [r.property for r in report.properties], world=session.world)
+    spin = spin_cross_check(report, model)
+    assert (spin.safety, spin.properties) == (True, (True, False))
 
 
 def test_next_is_shifted_not_dropped():

@@ -14,13 +14,14 @@ import pytest
 
 from conftest import EXAMPLES, REFERENCE_CASES
 from reference_hints import REFERENCE_HINTS
+from tabula.audit import verify_session
 from tabula.errors import InputError
 from tabula.model import ActionCall, GroundAction, Speech
 from tabula.model.load import load_case, parse_case
 from tabula.model.program import START, Program, ProgramState, RecordingPart, Transition
 from tabula.program.render import render_json
 from tabula.session import Session
-from tabula.verify import check_structure, verify_program, verify_session
+from tabula.verify import check_structure, verify_program
 
 
 def reference_hints(utterance, domain, world):
@@ -350,3 +351,101 @@ def test_cli_output_is_deterministic_across_hash_seeds(tmp_path):
         assert done.returncode == 1, done.stderr
         outputs.add(done.stdout)
     assert len(outputs) == 1
+
+
+# ---------------------------------------------------------------- the library behind the CLI
+
+
+def test_load_input_reads_a_program_file_as_it_is(program_file):
+    from tabula.audit import load_input
+
+    loaded = load_input(program_file("T1_groceries"))
+    assert loaded.ok and loaded.program == reference_session("T1_groceries").program
+    assert (loaded.domain.name, loaded.world, loaded.waypoints, loaded.failed) == ("home", None, None, None)
+    assert load_input(program_file("T1_groceries"), "office").domain.name == "office"
+
+
+def test_load_input_synthesizes_a_case_with_its_world_and_sketches():
+    from tabula.audit import load_input, session_waypoints
+
+    path = next(p for p in EXAMPLES if p.stem == "groceries")
+    loaded = load_input(path)
+    session = example_session(path)
+    assert loaded.ok and loaded.program == session.program and loaded.world == session.world
+    assert loaded.waypoints == session_waypoints(session) and set(loaded.waypoints) == {0}
+
+
+def test_load_input_names_the_recording_without_a_trace(write_case):
+    from tabula.audit import load_input
+
+    case = {"format": "tabula-case/1", "domain": "home",
+            "world": {"regions": ["home base", {"name": "kitchen", "objects": ["cabinets"]}]},
+            "recordings": [{"utterance": "tell the story of Cinderella", "sketch": ["home base", "kitchen"]}]}
+    loaded = load_input(write_case(case))
+    assert not loaded.ok and loaded.program is None and loaded.failed.index == 0
+
+
+def test_verify_session_without_a_program_is_a_synthesis_error(write_case):
+    from tabula.audit import verify_session
+    from tabula.errors import SynthesisError
+
+    case = {"format": "tabula-case/1", "domain": "home", "world": {"regions": ["home base", "kitchen"]},
+            "recordings": [{"utterance": "tell the story of Cinderella", "sketch": ["home base", "kitchen"]}]}
+    session = Session.from_case(parse_case(case))
+    with pytest.raises(SynthesisError, match="no program to verify"):
+        verify_session(session)
+
+
+def test_report_as_json_names_the_input_and_adds_spin_only_when_given():
+    session = reference_session("T10_groceries_extra_exit_condition")
+    report = verify_session(session, ["eventually moveTo(home base)", "always (put -> carrying)"])
+    data = report.as_json("t10.json")
+    assert list(data) == ["input", "ok", "states", "transitions", "configurations", "findings", "safety", "properties"]
+    assert data["input"] == "t10.json" and data["configurations"] == len(report.configs)
+    assert [p["holds"] for p in data["properties"]] == [False, True] and "counterexample" not in data["properties"][1]
+    cx = report.properties[0].counterexample
+    assert data["properties"][0]["counterexample"]["simulate_steps"] == cx.sim_steps
+    spin = {"safety": True, "properties": [False, True]}
+    assert report.as_json("t10.json", spin)["spin"] == spin
+
+
+def test_spin_verdicts_are_compared_with_the_report():
+    from tabula.verify.crosscheck import SpinDisagreement, compare_with_spin
+
+    report = verify_session(reference_session("T1_groceries"), ["always (put -> carrying)", "eventually end"])
+    spin = compare_with_spin(report, {"safe": True, "p0": True, "p1": False})
+    assert spin.as_json() == {"safety": True, "properties": [True, False]}
+    with pytest.raises(SpinDisagreement, match=r"SPIN says safety True, properties \[True, True\]; Tabula says "
+                                               r"safety True, properties \[True, False\]"):
+        compare_with_spin(report, {"safe": True, "p0": True, "p1": True})
+
+
+def test_render_report_is_the_cli_text(run_cli, program_file):
+    from tabula.verify.render import render_report
+
+    path = program_file("T10_groceries_extra_exit_condition")
+    report = verify_session(reference_session("T10_groceries_extra_exit_condition"), ["eventually moveTo(home base)"])
+    r = run_cli("verify", path, "-p", "eventually moveTo(home base)")
+    assert render_report(report, str(path), regions_checked=False).splitlines() == r.out
+    assert "every sketched region visited" in render_report(report, "x", regions_checked=True)
+
+
+def _imports(path: Path) -> set[str]:
+    import ast
+
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            found |= {alias.name for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            found.add(node.module)
+    return found
+
+
+def test_verification_reads_programs_and_never_synthesizes():
+    root = Path(__file__).resolve().parent.parent / "tabula" / "verify"
+    above = ("tabula.session", "tabula.audit", "tabula.feedback", "tabula.bench", "tabula.synthesis",
+             "tabula.language", "tabula.picture", "tabula.commands", "tabula.cli")
+    for path in sorted(root.rglob("*.py")):
+        bad = sorted(m for m in _imports(path) if m.startswith(above))
+        assert not bad, f"{path.relative_to(root)} imports {bad}"

@@ -27,37 +27,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--backend", default="astar", help="synthesis backend for a case (default: astar)")
 
 
-def render_text(sim, domain) -> str:
-    from tabula.program.simulate import show_value
-
-    lines = [f"{'step':>4}  {'action':<36} {'event':<14} {'at':<20} robot state after the step"]
-    for s in sim.steps:
-        state = " ".join(f"{k}={show_value(v)}" for k, v in s.robot.items())
-        lines.append(f"{s.index:>4}  {s.action:<36} {s.event or '':<14} {s.location:<20} {state}".rstrip())
-        for f in s.failed:
-            lines.append(f"      !! precondition fails: {f}")
-        for note in s.notes:
-            lines.append(f"      note: {note}")
-    lines.append(f"end: {sim.message}")
-    if sim.unused:
-        lines.append(f"unused events: {', '.join(sim.unused)}")
-    return "\n".join(lines) + "\n"
-
-
-def render_json(sim) -> str:
-    data = {"steps": [s.as_json() for s in sim.steps], "end": sim.end, "message": sim.message,
-            "actions": list(sim.actions), "unused_events": list(sim.unused)}
-    return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
-
-
 def run(args: argparse.Namespace) -> int:
-    from tabula.commands.verify import load_input, no_trace_message
+    from tabula.audit import load_input
+    from tabula.commands.verify import no_trace_message
     from tabula.program.simulate import parse_events, simulate
 
     loaded = load_input(args.input, args.domain, args.backend)
-    if loaded.program is None or loaded.failed is not None:
+    if not loaded.ok:
         print(no_trace_message("simulate", loaded.failed), file=sys.stderr)
         return 1
     sim = simulate(loaded.program, loaded.domain, parse_events(args.events), args.steps)
-    sys.stdout.write(render_json(sim) if args.format == "json" else render_text(sim, loaded.domain))
-    return 1 if any(s.failed for s in sim.steps) else 0
+    if args.format == "json":
+        sys.stdout.write(json.dumps(sim.as_json(), indent=2, ensure_ascii=False) + "\n")
+    else:
+        sys.stdout.write(sim.as_text())
+    return 1 if sim.failed else 0

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from typing import Iterable, Literal
+from typing import Any, Iterable, Literal
 
 from tabula.errors import InputError
 from tabula.model import ActionCall, Domain, GroundAction, Hole, ParamRef, Speech
@@ -402,6 +402,29 @@ class Simulation:
     def actions(self) -> tuple[str, ...]:
         """The action stream the robot receives (moves included)."""
         return tuple(s.action for s in self.steps if s.kind in ("move", "act"))
+
+    @property
+    def failed(self) -> bool:
+        """Whether some simulated step broke a precondition."""
+        return any(s.failed for s in self.steps)
+
+    def as_json(self) -> dict[str, Any]:
+        """The run as ``tabula simulate --format json`` prints it."""
+        return {"steps": [s.as_json() for s in self.steps], "end": self.end, "message": self.message,
+                "actions": list(self.actions), "unused_events": list(self.unused)}
+
+    def as_text(self) -> str:
+        """The run as ``tabula simulate`` prints it: one line per step, with the robot state after it."""
+        lines = [f"{'step':>4}  {'action':<36} {'event':<14} {'at':<20} robot state after the step"]
+        for s in self.steps:
+            state = " ".join(f"{k}={show_value(v)}" for k, v in s.robot.items())
+            lines.append(f"{s.index:>4}  {s.action:<36} {s.event or '':<14} {s.location:<20} {state}".rstrip())
+            lines += [f"      !! precondition fails: {f}" for f in s.failed]
+            lines += [f"      note: {note}" for note in s.notes]
+        lines.append(f"end: {self.message}")
+        if self.unused:
+            lines.append(f"unused events: {', '.join(self.unused)}")
+        return "\n".join(lines) + "\n"
 
 
 def _sim_step(graph: StepGraph, index: int, pid: int, robot: RobotState, failed=(), notes=()) -> SimStep:

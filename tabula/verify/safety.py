@@ -8,7 +8,9 @@ violation is reported once per program step, with a shortest path from the start
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
+from tabula.program.simulate import StepGraph
 from tabula.verify.configs import ConfigGraph, PathStep
 
 __all__ = ["Violation", "SafetyResult", "check_safety"]
@@ -30,9 +32,15 @@ class Violation:
         return (f"{self.action} at {self.path[-1].position.location} (state {self.state}, recording {self.recording}) "
                 f"can run when its precondition fails: {'; '.join(self.failed)}")
 
+    def as_json(self, graph: StepGraph) -> dict[str, Any]:
+        return {"message": self.message, "state": self.state, "action": self.action, "failed": list(self.failed),
+                "path": [s.as_json(graph) for s in self.path], "events": list(self.events)}
+
 
 @dataclass(frozen=True)
 class SafetyResult:
+    """Every unsafe step found, and how many configurations were searched."""
+
     violations: tuple[Violation, ...]
     configurations: int
 
