@@ -14,7 +14,7 @@ from tabula.model import Clause, CommandHint, ActionCall, Hints
 from tabula.model.load import load_case, parse_case
 from tabula.session import Session
 from tabula.synthesis.backends.astar import AStarBackend
-from tabula.synthesis.feedback import conflict, creations, feedback, guesses, minimal_conflict
+from tabula.feedback import conflict, creations, feedback, guesses, minimal_conflict
 from tabula.synthesis.result import Status
 
 
@@ -110,7 +110,7 @@ def test_minimal_conflict_of_three_requirements(park_case):
     assert found.minimal
     assert [(r.kind, r.index) for r in found.requirements] == [("waypoint", 0), ("waypoint", 1), ("command", 0)]
     # minimal: without any one of them, a program exists
-    from tabula.synthesis.feedback import _restrict, _requirements
+    from tabula.feedback import _restrict, _requirements
 
     everything = _requirements(outcome.problem)
     for dropped in everything:

@@ -33,7 +33,13 @@ def render(program, fmt: str) -> str:
     return {"text": r.render_text, "json": r.render_json, "dot": r.render_dot, "legacy": render_legacy}[fmt](program)
 
 
+def _warn(warnings) -> None:
+    for warning in warnings:
+        print(f"tabula synthesize: warning: {warning.message}", file=sys.stderr)
+
+
 def run(args: argparse.Namespace) -> int:
+    from tabula.feedback import feedback, sketch_tails
     from tabula.model.load import load_case
     from tabula.session import Session
 
@@ -45,15 +51,9 @@ def run(args: argparse.Namespace) -> int:
             cost = f"cost {r.cost.total}" if r.cost else "no trace"
             print(f"recording {o.index}: {r.status.value}, {cost}, {r.stats.nodes} nodes, "
                   f"{r.stats.seconds * 1000:.1f} ms ({r.stats.backend})", file=sys.stderr)
-    for o in session.outcomes:
-        if o.waypoints.tail:
-            print(f"tabula synthesize: warning: recording {o.index}: the sketch goes on after its loop closes; "
-                  f"{', '.join(o.waypoints.tail)} not synthesized (record them as a branch)", file=sys.stderr)
+    _warn(sketch_tails(session))
     if not args.no_feedback:
-        from tabula.synthesis.feedback import feedback
-
-        for warning in feedback(session):
-            print(f"tabula synthesize: warning: {warning.message}", file=sys.stderr)
+        _warn(feedback(session))
     failed = session.failed
     if failed is not None:
         print(f"tabula synthesize: recording {failed.index} has no admissible trace: "

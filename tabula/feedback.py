@@ -8,6 +8,8 @@
   that reaches the same optimal cost is named. The tie-breaking rule (catalog order) picked the first.
 * ``created`` — every object the synthesis added to the world (``result.created``).
 * ``nondeterminism`` — every state whose way out the events do not determine (a branch without an event).
+* ``tail`` — waypoints sketched after a loop closed, which are not synthesized (docs/semantics.md,
+  "Waypoints and loop extension"); :func:`sketch_tails` returns these, :func:`feedback` does not.
 * ``conflict`` — for an infeasible recording, a minimal set of its requirements (sketched waypoints, core
   commands, detached entities) that cannot hold together: removing any one of them makes the recording
   feasible. Found by deletion with the exact A* backend (infeasibility is monotone: a trace meeting a
@@ -21,17 +23,15 @@ import dataclasses
 import time
 from dataclasses import dataclass
 from itertools import combinations
-from typing import TYPE_CHECKING, Literal
+from typing import Literal
 
 from tabula.model import ActionCall, CommandHint, Speech
+from tabula.session import Outcome, Session
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status, SynthesisResult
 
-if TYPE_CHECKING:  # pragma: no cover
-    from tabula.session import Outcome, Session
-
 __all__ = ["FeedbackWarning", "Requirement", "Conflict", "feedback", "guesses", "creations", "conflict", "minimal_conflict",
-           "EXHAUSTIVE_LIMIT"]
+           "sketch_tails", "EXHAUSTIVE_LIMIT"]
 
 EXHAUSTIVE_LIMIT = 6
 """Up to this many requirements, the conflict search also tries every smaller subset (smallest set)."""
@@ -39,9 +39,9 @@ EXHAUSTIVE_LIMIT = 6
 
 @dataclass(frozen=True)
 class FeedbackWarning:
-    """One piece of feedback. ``kind``: guess, created, nondeterminism, conflict."""
+    """One piece of feedback. ``kind``: guess, created, nondeterminism, conflict, tail."""
 
-    kind: Literal["guess", "created", "nondeterminism", "conflict"]
+    kind: Literal["guess", "created", "nondeterminism", "conflict", "tail"]
     recording: int | None
     message: str
     details: tuple[str, ...] = ()
@@ -124,7 +124,7 @@ def _surely_dearer(problem: TraceProblem, call: ActionCall, candidate: str, cost
     return problem.creation_cost(candidate) + min(p.new_action, p.empty_waypoint) * (1 + max(0, visits)) > cost
 
 
-def guesses(outcome: "Outcome", time_limit: float = 10.0, node_limit: int = GUESS_NODE_LIMIT) -> list[FeedbackWarning]:
+def guesses(outcome: Outcome, time_limit: float = 10.0, node_limit: int = GUESS_NODE_LIMIT) -> list[FeedbackWarning]:
     """Holes of ``outcome`` filled by a choice among equally cheap candidates.
 
     Pinning a hole only removes traces, so a pinned problem costs at least the original; a candidate is
@@ -182,7 +182,7 @@ def guesses(outcome: "Outcome", time_limit: float = 10.0, node_limit: int = GUES
 # ---------------------------------------------------------------- creations
 
 
-def creations(outcome: "Outcome") -> list[FeedbackWarning]:
+def creations(outcome: Outcome) -> list[FeedbackWarning]:
     """Every object the synthesis of ``outcome`` adds to the world."""
     out = []
     world = outcome.world_before
@@ -266,7 +266,7 @@ def minimal_conflict(problem: TraceProblem, time_limit: float = 10.0, budget: fl
     return Conflict(tuple(current), minimal)
 
 
-def conflict(outcome: "Outcome", time_limit: float = 10.0) -> list[FeedbackWarning]:
+def conflict(outcome: Outcome, time_limit: float = 10.0) -> list[FeedbackWarning]:
     """For an infeasible recording, the smallest set of requirements that cannot hold together, in words."""
     if outcome.result.ok or outcome.result.status is not Status.infeasible:
         return []
@@ -288,7 +288,7 @@ def conflict(outcome: "Outcome", time_limit: float = 10.0) -> list[FeedbackWarni
 # ---------------------------------------------------------------- all
 
 
-def feedback(session: "Session", time_limit: float = 10.0) -> tuple[FeedbackWarning, ...]:
+def feedback(session: Session, time_limit: float = 10.0) -> tuple[FeedbackWarning, ...]:
     """Every warning about ``session``'s synthesis, recording by recording (see the module docstring)."""
     out: list[FeedbackWarning] = []
     for outcome in session.outcomes:
@@ -299,9 +299,26 @@ def feedback(session: "Session", time_limit: float = 10.0) -> tuple[FeedbackWarn
             out += conflict(outcome, time_limit)
     program = session.program
     if program is not None:
-        from tabula.verify.structure import nondeterminism
+        from tabula.verify.structure import nondeterminism  # on use: verify (networkx) is slow to import
 
         for finding in nondeterminism(program):
             out.append(FeedbackWarning("nondeterminism", finding.recording, finding.message,
                                        (finding.state,) if finding.state else ()))
     return tuple(out)
+
+
+# ---------------------------------------------------------------- sketch tails
+
+
+def sketch_tails(session: Session) -> tuple[FeedbackWarning, ...]:
+    """Waypoints sketched after a recording's loop closed: they are not synthesized, so the person is told to
+    record them as a branch (docs/semantics.md, "Waypoints and loop extension")."""
+    return tuple(
+        FeedbackWarning(
+            "tail", o.index,
+            f"recording {o.index}: the sketch goes on after its loop closes; "
+            f"{', '.join(o.waypoints.tail)} not synthesized (record them as a branch)",
+            tuple(o.waypoints.tail),
+        )
+        for o in session.outcomes if o.waypoints.tail
+    )
