@@ -2,8 +2,16 @@
 program synthesized from them up to date.
 
 >>> from tabula.model.load import load_case
->>> session = Session.from_case(load_case("examples/groceries.json"))  # doctest: +SKIP
->>> print(session.program_text())  # doctest: +SKIP
+>>> from tabula.program.render import render_text
+>>> session = Session.from_case(load_case("examples/groceries.json"))
+>>> session.outcomes[0].result.cost.total
+2
+>>> print(render_text(session.program), end="")
+main program (recording 0: "When I arrive, bring in the groceries.")
+  on approach: go to groceries
+  1. at groceries: grab(groceries)
+  2. at cabinets: put(groceries, cabinets)
+  then repeat from groceries
 
 Recording *i* depends on the recordings before it (the world they changed, the states it can
 attach to), so adding, removing or replacing a recording re-synthesizes it and those after it;
@@ -81,6 +89,7 @@ class Session:
         self.time_limit = time_limit
         self._recordings: list[Recording] = []
         self._outcomes: list[Outcome] = []
+        self._programs: list[Program] = []  # _programs[i]: the program of outcomes 0..i (all feasible)
 
     @classmethod
     def from_case(cls, case: Case, base_dir: str | Path | None = None, **options) -> "Session":
@@ -146,23 +155,28 @@ class Session:
 
     @property
     def program(self) -> Program | None:
-        """The program of every recording up to the first that failed (None if the first failed)."""
+        """The program of every recording up to the first that failed (None if the first failed).
+
+        Each recording is folded once: the program after each synthesized prefix is kept until an edit
+        re-synthesizes that prefix (docs/semantics.md, "Program assembly").
+        """
         from tabula.program.fold import attach
 
-        program = None
-        for o in self._outcomes:
+        for o in self._outcomes[len(self._programs):]:
             if not o.ok:
                 break
-            program = attach(
+            program = self._programs[-1] if self._programs else None
+            self._programs.append(attach(
                 program, self.domain.name, o.index, o.waypoints.start, o.result.trace, o.hints.trigger,
                 self.domain.move_action, o.recording.utterance, world=o.world_before,
-            )
-        return program
+            ))
+        return self._programs[-1] if self._programs else None
 
     # ------------------------------------------------------------ synthesis
 
     def _resynthesize(self, start: int) -> None:
         del self._outcomes[start:]
+        del self._programs[start:]
         for index in range(start, len(self._recordings)):
             if self._outcomes and not self._outcomes[-1].ok:
                 return
