@@ -16,13 +16,16 @@ WordNet, which is all the parser needs.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import os
 import shutil
+import sys
+import threading
 import warnings
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 from tabula.errors import LanguageError
 
@@ -244,27 +247,40 @@ def open_wordnet(root: Any) -> Any:
 
 
 def import_nltk() -> Any:
-    """Import nltk without the scipy it pulls in for collocation statistics Tabula never uses.
+    """``import nltk``, without the ``scipy.stats`` it would import for statistics Tabula never uses.
 
-    ``import nltk`` imports ``scipy.stats`` when scipy is installed, which takes about 0.6 s;
-    hiding scipy during that one import (when nothing has imported it yet) keeps a cold
-    ``tabula synthesize`` under a second. scipy stays importable afterwards.
+    When scipy is installed and not yet imported, ``import nltk`` spends about 0.6 s importing
+    ``scipy.stats`` (for nltk's Fisher exact association measure). :func:`_scipy_hidden` hides scipy
+    for that one import only and restores ``sys.modules`` exactly; scipy stays importable afterwards.
+    The one lasting effect: nltk's ``BigramAssocMeasures.fisher`` raises NotImplementedError in this
+    process (import nltk before Tabula to have it).
     """
-    import sys
-
     if "nltk" in sys.modules:
         return sys.modules["nltk"]
-    hide = "scipy" not in sys.modules
+    with _scipy_hidden():
+        try:
+            import nltk
+        except ImportError:
+            raise LanguageError("nltk is not installed: pip install nltk") from None
+    return nltk
+
+
+@contextlib.contextmanager
+def _scipy_hidden() -> Iterator[None]:
+    """Make ``import scipy`` fail inside the block, when that is invisible to everything else.
+
+    Nothing is hidden when scipy is already imported (its users keep it) or when another thread
+    runs (it could import scipy meanwhile). The ``None`` entry put into ``sys.modules`` is removed
+    on the way out, so ``sys.modules`` is as before apart from the modules the block imported.
+    """
+    hide = "scipy" not in sys.modules and threading.active_count() == 1
     if hide:
         sys.modules["scipy"] = None  # type: ignore[assignment]  # makes "import scipy" raise ImportError
     try:
-        import nltk
-    except ImportError:
-        raise LanguageError("nltk is not installed: pip install nltk") from None
+        yield
     finally:
-        if hide:
+        if hide and "scipy" in sys.modules and sys.modules["scipy"] is None:
             del sys.modules["scipy"]
-    return nltk
 
 
 @functools.cache
