@@ -535,7 +535,8 @@ def test_committed_schemas_are_up_to_date():
 
 
 def test_schema_command_writes_both_files(tmp_path: Path, capsys):
-    from tabula.model.schema import SCHEMA_FILES, main
+    from regen_schemas import main
+    from tabula.model.schema import SCHEMA_FILES
 
     assert main(["--root", str(tmp_path), "--check"]) == 1
     assert "stale" in capsys.readouterr().err

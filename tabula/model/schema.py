@@ -9,8 +9,9 @@
   :class:`~tabula.model.world.WorldObject`, :class:`~tabula.model.case.Penalties` and
   :class:`~tabula.model.case.MapRef` models.
 
-The committed copies are ``domains/domain.schema.json`` and ``docs/case.schema.json``; regenerate
-them with ``python -m tabula.model.schema`` (``--check`` only compares, exit status 1 when stale).
+The committed copies are ``domains/domain.schema.json``, ``docs/case.schema.json`` and
+``docs/program.schema.json``; regenerate them with ``python tools/regen.py schemas`` (``--check``
+only compares, exit status 1 when stale).
 
 >>> case_schema()["properties"]["format"]["const"]
 'tabula-case/1'
@@ -20,11 +21,8 @@ them with ``python -m tabula.model.schema`` (``--check`` only compares, exit sta
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
-from pathlib import Path
-from typing import Annotated, Any, Literal, Sequence, Union
+from typing import Annotated, Any, Literal, Union
 
 from pydantic import ConfigDict, Field
 
@@ -33,10 +31,9 @@ from tabula.model.domain import Domain, Frozen
 from tabula.model.load import NATIVE_FORMAT
 from tabula.model.world import Point, Region, WorldObject
 
-__all__ = ["JSON_SCHEMA_DIALECT", "SCHEMA_FILES", "domain_schema", "case_schema", "program_schema", "render", "main"]
+__all__ = ["JSON_SCHEMA_DIALECT", "SCHEMA_FILES", "domain_schema", "case_schema", "program_schema", "render"]
 
 JSON_SCHEMA_DIALECT = "https://json-schema.org/draft/2020-12/schema"
-
 
 
 # ------------------------------------------------------------ the native case file, as written
@@ -168,37 +165,3 @@ SCHEMA_FILES = {
 def render(schema: dict[str, Any]) -> str:
     """The committed text of a schema: 2-space indented JSON, keys in generation order, final newline."""
     return json.dumps(schema, indent=2, ensure_ascii=False) + "\n"
-
-
-def _source_root() -> Path:
-    return Path(__file__).resolve().parents[2]
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Write (or with ``--check`` compare) the committed schema files."""
-    parser = argparse.ArgumentParser(prog="python -m tabula.model.schema", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--root", type=Path, default=_source_root(), help="source tree (default: %(default)s)")
-    parser.add_argument("--check", action="store_true", help="only compare; exit status 1 when a file is stale")
-    args = parser.parse_args(argv)
-    stale = []
-    for rel, generate in SCHEMA_FILES.items():
-        path = args.root / rel
-        text = render(generate())
-        current = path.read_text(encoding="utf-8") if path.is_file() else None
-        if current == text:
-            continue
-        stale.append(rel)
-        if not args.check:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_name(f".{path.name}.tmp")
-            tmp.write_text(text, encoding="utf-8")
-            tmp.replace(path)
-            print(f"wrote {path}")
-    if args.check and stale:
-        print(f"stale: {', '.join(stale)} (run python -m tabula.model.schema)", file=sys.stderr)
-        return 1
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
