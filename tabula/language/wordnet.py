@@ -252,8 +252,8 @@ def import_nltk() -> Any:
     When scipy is installed and not yet imported, ``import nltk`` spends about 0.6 s importing
     ``scipy.stats`` (for nltk's Fisher exact association measure). :func:`_scipy_hidden` hides scipy
     for that one import only and restores ``sys.modules`` exactly; scipy stays importable afterwards.
-    The one lasting effect: nltk's ``BigramAssocMeasures.fisher`` raises NotImplementedError in this
-    process (import nltk before Tabula to have it).
+    What lasts: nltk's optional scipy features (``BigramAssocMeasures.fisher``, the transition parser's
+    scikit-learn training) stay off in this process; import nltk before Tabula to have them.
     """
     if "nltk" in sys.modules:
         return sys.modules["nltk"]
