@@ -14,7 +14,7 @@ from tabula.model import Clause, CommandHint, ActionCall, Hints
 from tabula.model.load import load_case, parse_case
 from tabula.session import Session
 from tabula.synthesis.backends.astar import AStarBackend
-from tabula.feedback import conflict, creations, feedback, guesses, minimal_conflict
+from tabula.feedback import conflict, creations, feedback, guesses, minimal_conflict, sketch_tails
 from tabula.synthesis.result import Status
 
 
@@ -138,7 +138,31 @@ def test_feasible_recordings_have_no_conflict():
     assert conflict(session("T1_groceries").outcomes[0]) == []
 
 
+TAIL_CASE = {"format": "tabula-case/1", "domain": "home",
+             "world": {"regions": ["home base", "kitchen", "garage", "bedroom"]},
+             "recordings": [{"utterance": "", "sketch": ["home base", "kitchen", "garage", "kitchen", "bedroom"]}]}
+
+
+def test_a_sketch_going_on_after_its_loop_is_reported_apart_from_feedback():
+    s = Session.from_case(parse_case(TAIL_CASE), hints=lambda u, d, w: Hints(clauses=()))
+    [w] = sketch_tails(s)
+    assert w.kind == "tail" and w.recording == 0 and w.details == ("bedroom",)
+    assert w.message == ("recording 0: the sketch goes on after its loop closes; bedroom not synthesized "
+                         "(record them as a branch)")
+    assert all(f.kind != "tail" for f in feedback(s))
+    assert sketch_tails(session("T1_groceries")) == ()
+
+
 # ---------------------------------------------------------------- CLI
+
+
+def test_cli_synthesize_warns_of_a_sketch_tail_even_without_feedback(run_cli, tmp_path):
+    path = tmp_path / "tail.json"
+    path.write_text(json.dumps(TAIL_CASE))
+    r = run_cli("synthesize", path, "--no-feedback")
+    assert r.code == 0 and r.err == [
+        "tabula synthesize: warning: recording 0: the sketch goes on after its loop closes; bedroom not synthesized "
+        "(record them as a branch)"]
 
 
 def test_cli_synthesize_prints_warnings_and_keeps_stdout(run_cli):
