@@ -40,16 +40,8 @@ only the package itself."""
 
 # Violations that changes in flight remove (issue 14); the lead empties this set after merging them.
 # An entry that no longer occurs fails test_allowed_violations_still_occur, so the set cannot go stale.
-ALLOWED: frozenset[tuple[str, str]] = frozenset({
-    # tabula/sketch/picture.py draws programs and sessions from the sketch layer: it moves to tabula/picture/.
-    ("tabula.sketch.picture", "tabula.program.render"),
-    ("tabula.sketch.picture", "tabula.session"),
-    # tabula/synthesis/backends/export.py builds a Session and writes the output itself: that part moves up.
-    ("tabula.synthesis.backends.export", "tabula.session"),
-    ("tabula.synthesis.backends.export", "tabula.commands.output"),
-    # tabula/verify/__init__.py: verify_session takes a Session; it moves to tabula/audit.py.
-    ("tabula.verify", "tabula.session"),
-})
+ALLOWED: frozenset[tuple[str, str]] = frozenset()
+"""Known violations (source module, imported module), each with a comment saying why; empty: none."""
 
 
 @dataclass(frozen=True)

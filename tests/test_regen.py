@@ -10,7 +10,7 @@ import pytest
 from conftest import REPO
 
 
-@pytest.mark.parametrize("target", ["schemas"])
+@pytest.mark.parametrize("target", ["schemas", "encodings", "pictures"])
 def test_regenerated_files_are_current(target: str):
     done = subprocess.run([sys.executable, str(REPO / "tools" / "regen.py"), "--check", target],
                           capture_output=True, text=True, cwd=REPO)

@@ -48,7 +48,7 @@ class Recording(Frozen):
 
 
 class Penalties(Frozen):
-    """Penalty weights of the trace cost (DESIGN.md, "Cost"); all default to 1."""
+    """Penalty weights of the trace cost (docs/semantics.md, "Cost"); all default to 1."""
 
     creation: int = Field(default=1, ge=0)
     duplicate_creation: int = Field(default=1, ge=0)

@@ -1,4 +1,4 @@
-"""Hints: what an utterance contributes to synthesis (DESIGN.md, "Hints").
+"""Hints: what an utterance contributes to synthesis (docs/semantics.md, "Recordings and hints").
 
 An argument of a hinted action is an entity name, a piece of speech, or a :class:`Hole` the
 synthesizer fills from the world. Arguments are positional, aligned with the action's parameters.
