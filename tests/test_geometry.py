@@ -307,8 +307,14 @@ def test_polyline_regions_validates_the_world_first():
 # ---------------------------------------------------------------- properties
 
 
+# Points in tenths of a millimetre: a finger sketch has no sub-nanometre precision, and denormal
+# coordinates (1e-287) make "along an edge" and "just inside" differ only by rounding.
+_COORD_X = st.floats(-0.5, 8.5).map(lambda v: round(v, 4))
+_COORD_Y = st.floats(-0.5, 2.5).map(lambda v: round(v, 4))
+
+
 @settings(max_examples=150, deadline=None)
-@given(st.lists(st.tuples(st.floats(-0.5, 8.5), st.floats(-0.5, 2.5)), min_size=1, max_size=12))
+@given(st.lists(st.tuples(_COORD_X, _COORD_Y), min_size=1, max_size=12))
 def test_sequences_are_regions_the_line_really_enters(points):
     try:
         seq = regions(points)
