@@ -13,13 +13,13 @@ from tabula.model.domain import (
     StateVariable,
     Value,
 )
-from tabula.model.hints import ActionCall, Argument, Clause, CommandHint, Hints, Hole, Speech
+from tabula.model.hints import ActionCall, Argument, Clause, CommandHint, Constraint, Hints, Hole, Speech, UnusedWord
 from tabula.model.trace import GroundAction, Trace
 from tabula.model.world import Point, Region, World, WorldObject
 
 __all__ = [
-    "ActionCall", "ActionSchema", "ActionType", "Argument", "Case", "Clause", "CommandHint", "Domain", "Entity",
+    "ActionCall", "ActionSchema", "ActionType", "Argument", "Case", "Clause", "CommandHint", "Constraint", "Domain", "Entity",
     "GroundAction", "Hints", "Hole", "MapRef", "NOTHING", "Parameter", "ParamRef", "Penalties", "Point", "PolylineSketch",
-    "Recording", "Region", "RegionSketch", "SPEECH", "Sketch", "SketchPoint", "Speech", "StateVariable", "Trace", "Value",
+    "Recording", "Region", "RegionSketch", "SPEECH", "Sketch", "SketchPoint", "Speech", "StateVariable", "Trace", "UnusedWord", "Value",
     "World", "WorldObject",
 ]

@@ -12,7 +12,7 @@ from pydantic import Field, ValidationInfo, model_validator
 
 from tabula.model.domain import Domain, Frozen
 
-__all__ = ["Hole", "Speech", "Argument", "ActionCall", "CommandHint", "Clause", "Hints"]
+__all__ = ["Hole", "Speech", "Argument", "ActionCall", "CommandHint", "Constraint", "UnusedWord", "Clause", "Hints"]
 
 
 class Hole(Frozen):
@@ -89,14 +89,61 @@ class CommandHint(Frozen):
     alternatives: tuple[ActionCall, ...] = Field(min_length=1)
 
 
+class Constraint(Frozen):
+    """Something the person said must hold on every run, whatever the sketch says.
+
+    ``kind`` is ``avoid`` (never be at any of ``places``), ``order`` (never at ``places[1]`` before
+    having been at ``places[0]``) or ``patrol`` (keep coming back to each of ``places``). ``text`` holds
+    the words it came from. :attr:`property` is the same as a property of ``docs/verify.md``; avoid and
+    order are safety constraints (synthesis treats them as hard), patrol is a liveness one (verified).
+    """
+
+    kind: Literal["avoid", "order", "patrol"]
+    places: tuple[str, ...] = Field(min_length=1)
+    text: str = ""
+
+    @property
+    def is_safety(self) -> bool:
+        return self.kind != "patrol"
+
+    @property
+    def property(self) -> str:
+        """The constraint in the property language: ``always !at(kitchen)``."""
+        if self.kind == "avoid":
+            return " & ".join(f"always !at({p})" for p in self.places)
+        if self.kind == "order":
+            first, then = self.places[0], self.places[1]
+            return f"(!at({then}) until at({first})) | always !at({then})"
+        return " & ".join(f"always eventually at({p})" for p in self.places)
+
+
+class UnusedWord(Frozen):
+    """A content word that ended up in no command, argument, trigger or constraint (never silent).
+
+    ``kind`` says what the parser took it for; ``suggestions`` are world or catalog names it may have
+    meant ("printot" -> printout), best first.
+    """
+
+    word: str
+    kind: Literal["verb", "object", "place", "word"] = "word"
+    suggestions: tuple[str, ...] = ()
+
+
 class Clause(Frozen):
-    """One clause of an utterance and what it contributes."""
+    """One clause of an utterance and what it contributes.
+
+    ``opener`` is the word that opens an event clause (``when``, ``whenever``, ``if``, ``once``,
+    ``as soon as``, ``after``, ``before``, ``until``, ``unless``): it decides what the trigger means.
+    """
 
     text: str
     kind: Literal["command", "event"]
     commands: tuple[CommandHint, ...] = ()
     detached: tuple[str, ...] = ()
     trigger: ActionCall | None = None
+    opener: str | None = None
+    constraints: tuple[Constraint, ...] = ()
+    unused: tuple[UnusedWord, ...] = ()
 
 
 class Hints(Frozen):
@@ -113,6 +160,16 @@ class Hints(Frozen):
     def detached(self) -> tuple[str, ...]:
         """Detached entities of all clauses (event clauses included), first occurrence first."""
         return tuple(dict.fromkeys(e for clause in self.clauses for e in clause.detached))
+
+    @property
+    def constraints(self) -> tuple[Constraint, ...]:
+        """Constraints of all clauses, in utterance order, duplicates dropped."""
+        return tuple(dict.fromkeys(c for clause in self.clauses for c in clause.constraints))
+
+    @property
+    def unused(self) -> tuple[UnusedWord, ...]:
+        """Words of all clauses that nothing used, in utterance order."""
+        return tuple(w for clause in self.clauses for w in clause.unused)
 
     @property
     def trigger(self) -> ActionCall | None:
