@@ -195,9 +195,18 @@ def test_precondition_on_a_place_outside_the_move_targets():
     assert r.status is Status.infeasible and "core command 1 (tell(Cinderella))" in r.reason
 
 
-def test_timeout_reports_status_not_hang():
-    r = AStarBackend(node_limit=1).solve(problem(["home base", "garage", "kitchen", "garage"], hints(PUT_AWAY)))
-    assert r.status is Status.timeout and r.reason == "search limit reached"
+def test_a_limit_returns_the_best_trace_with_its_gap_not_a_hang():
+    p = problem(["home base", "garage", "kitchen", "garage"], hints(PUT_AWAY))
+    r = AStarBackend(node_limit=1).solve(p)
+    assert r.status is Status.feasible and r.reason.startswith("search limit reached")
+    assert evaluate(p, r.trace).admissible
+    assert r.stats.lower_bound is not None and r.gap == r.cost.total - r.stats.lower_bound >= 0
+
+
+def test_a_limit_before_any_trace_is_a_timeout():
+    p = problem(["home base", "garage", "kitchen", "garage"], hints(PUT_AWAY))
+    r = AStarBackend(node_limit=0).solve(p, time_limit=0.000001)
+    assert r.status is Status.timeout and r.trace is None and r.gap is None
 
 
 def test_unknown_backend_is_reported():

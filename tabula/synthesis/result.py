@@ -41,6 +41,8 @@ class Stats(Frozen):
     seconds: float = Field(ge=0)
     nodes: int = 0
     length_bound: int | None = None
+    lower_bound: int | None = None
+    """A proven lower bound on the optimal cost: with a trace, its cost minus this is the gap."""
 
 
 class SynthesisResult(Frozen):
@@ -56,6 +58,13 @@ class SynthesisResult(Frozen):
     created: tuple[tuple[str, str], ...] = ()
     reason: str | None = None
     stats: Stats
+
+    @property
+    def gap(self) -> int | None:
+        """How far the trace's cost may be above the optimum (0: optimal cost; None: no bound)."""
+        if self.cost is None or self.stats.lower_bound is None:
+            return None
+        return max(0, self.cost.total - self.stats.lower_bound)
 
     @property
     def ok(self) -> bool:

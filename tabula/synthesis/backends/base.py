@@ -90,6 +90,8 @@ class Answer:
     """The bound on first-visit positions the answer was found at (bounded backends)."""
     encoded_cost: int | None = None
     """The cost the solver's model claims for the trace: None when there is nothing to cross-check."""
+    lower_bound: int | None = None
+    """A proven lower bound on the optimal cost (the optimum itself when the status is optimal)."""
 
 
 class TimedBackend:
@@ -105,7 +107,7 @@ class TimedBackend:
         started = time.perf_counter()
         answer = self.search(problem, time_limit or self.time_limit)
         stats = Stats(backend=self.name, seconds=time.perf_counter() - started, nodes=answer.nodes,
-                      length_bound=answer.length_bound)
+                      length_bound=answer.length_bound, lower_bound=answer.lower_bound)
         return assemble(problem, answer, stats)
 
 
