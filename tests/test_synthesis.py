@@ -239,16 +239,40 @@ def _mutations(p, trace: Trace):
     replay = acts[:6] + [GroundAction(action="say", args=(Speech(text="hello"),))] + acts[6:]
     yield "inconsistent revisit", trace.model_copy(update={"actions": tuple(replay)})
     yield "goes on after done", trace.model_copy(update={"actions": tuple(acts + acts[:2])})
+    idle = acts[:2] + [GroundAction(action="idle", args=())] + acts[2:]
+    yield "a no-op", trace.model_copy(update={"actions": tuple(idle)})
+    car = [GroundAction(action="grab", args=("car",)) if a.action == "grab" else a for a in acts]
+    yield "an argument of another category", trace.model_copy(update={"actions": tuple(car)})
+    said = [GroundAction(action="grab", args=(Speech(text="groceries"),)) if a.action == "grab" else a for a in acts]
+    yield "speech for an entity", trace.model_copy(update={"actions": tuple(said)})
 
 
 @pytest.mark.parametrize("name", ["dropped grab", "empty", "no loop start", "starts with an action",
                                   "wrong first-visit count", "stopped early", "wrong waypoint",
-                                  "inconsistent revisit", "goes on after done"])
+                                  "inconsistent revisit", "goes on after done", "a no-op",
+                                  "an argument of another category", "speech for an entity"])
 def test_checker_rejects_broken_traces(name):
     p = problem(["home base", "garage", "kitchen", "garage"], hints(PUT_AWAY))
     trace = solve(p).trace
     broken = dict(_mutations(p, trace))[name]
     assert not evaluate(p, broken).admissible
+
+
+@pytest.mark.parametrize("name", ["a no-op", "an argument of another category", "speech for an entity"])
+def test_checker_rejects_actions_that_are_not_candidates(name):
+    """``idle`` is a no-op and ``car`` is not grabbable: neither is a candidate, whatever the rest."""
+    p = problem(["home base", "garage", "kitchen", "garage"], hints(PUT_AWAY))
+    broken = dict(_mutations(p, solve(p).trace))[name]
+    violations = evaluate(p, broken).violations
+    assert len(violations) == 1 and "is not a candidate" in violations[0]
+
+
+def test_a_world_object_a_command_names_is_a_candidate_argument():
+    """A world object the catalog lacks is an argument where a command names it (here: car)."""
+    p = problem(["home base", "garage"], hints(command("grab", "car")))
+    r = solve(p)
+    assert r.status is Status.optimal and GroundAction(action="grab", args=("car",)) in r.trace.actions
+    assert evaluate(p, r.trace).admissible
 
 
 # ---------------------------------------------------------------- generated problems vs brute force

@@ -46,6 +46,8 @@ def check(problem: TraceProblem, trace: Trace) -> Report:
 def evaluate(problem: TraceProblem, trace: Trace) -> Report:
     """Validate ``trace`` against ``problem`` and compute its cost."""
     report = Report()
+    if not _check_candidates(problem, trace, report):
+        return report
     visits = _split(problem, trace, report)
     if visits is None:
         return report
@@ -55,6 +57,41 @@ def evaluate(problem: TraceProblem, trace: Trace) -> Report:
     _check_requirements(problem, visits, report)
     _check_metadata(trace, visits, report)
     return report
+
+
+def _check_candidates(problem: TraceProblem, trace: Trace, report: Report) -> bool:
+    """Every action is a candidate of the problem (docs/semantics.md, "The trace problem"): a
+    command of the domain that is not a no-op, with one argument per parameter, each of its
+    parameter's category. Checked from the definition, not from the grounded candidate list: a move
+    goes to a move target (rule 7, checked below) or a rejoin target; speech is a text of the speech
+    pool (checked below); an entity argument is a catalog entity of the category or one a core
+    command names at that position of that action."""
+    domain = problem.domain
+    for i, action in enumerate(trace.actions):
+        schema = domain.actions_by_name.get(action.action)
+        if schema is None or not schema.is_command or schema.is_noop or len(schema.params) != len(action.args):
+            report.violations.append(f"action {i + 1}: {action} is not a candidate: not a command of the domain "
+                                     f"(no-ops excluded) with one argument per parameter")
+            return False
+        if action.action == domain.move_action:
+            continue
+        for position, (param, arg) in enumerate(zip(schema.params, action.args)):
+            if not _of_category(problem, action.action, position, param.category, arg):
+                report.violations.append(f"action {i + 1}: {action} is not a candidate: {arg} is not a "
+                                         f"{param.category} (parameter {param.name!r})")
+                return False
+    return True
+
+
+def _of_category(problem: TraceProblem, action: str, position: int, category: str, arg) -> bool:
+    if category == "content":
+        return isinstance(arg, Speech)
+    if isinstance(arg, Speech):
+        return False
+    if category in problem.domain.categories_of(arg):
+        return True
+    return any(alt.action == action and position < len(alt.args) and alt.args[position] == arg
+               for hint in problem.hints for alt in hint.alternatives)
 
 
 def _split(problem: TraceProblem, trace: Trace, report: Report) -> list[_Visit] | None:
@@ -131,10 +168,7 @@ def _check_conditions_and_cost(problem: TraceProblem, visits: list[_Visit], repo
     previous = problem.start
     for v in visits:
         for action in [v.move, *v.actions]:
-            schema = domain.actions_by_name.get(action.action)
-            if schema is None or not schema.is_command or len(schema.params) != len(action.args):
-                report.violations.append(f"{action} is not a command of the domain with matching arguments")
-                return
+            schema = domain.actions_by_name[action.action]  # a candidate: checked first
             binding = {p.name: a for p, a in zip(schema.params, action.args)}
             for var, want in schema.preconditions.items():
                 have = state.get(var)

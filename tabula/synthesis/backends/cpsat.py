@@ -15,6 +15,7 @@ smallest optimal trace anyway.
 
 from __future__ import annotations
 
+import math
 from typing import Sequence
 
 from ortools.sat.python import cp_model  # at module top: a missing package fails the import (registry)
@@ -87,13 +88,17 @@ class CpSatRun:
         self.workers = workers
         self.seed = seed
         self.value = None
+        self.objective_bound: int | None = None
 
     def _solve(self, seconds: float) -> int:
         solver = cp_model.CpSolver()
         solver.parameters.num_workers = self.workers
         solver.parameters.random_seed = self.seed
         solver.parameters.max_time_in_seconds = seconds
+        solver.parameters.cp_model_presolve = False  # measured: presolve costs more than it saves here
         status = solver.solve(self.sink.model)
+        bounded = status not in (cp_model.INFEASIBLE, cp_model.MODEL_INVALID) and self.sink.model.has_objective()
+        self.objective_bound = math.floor(solver.best_objective_bound) if bounded else None
         if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             solution = list(solver.response_proto.solution)
             index = [None] + [v.index for v in self.sink.vars[1:]]

@@ -18,6 +18,8 @@ optimal trace anyway.
 
 from __future__ import annotations
 
+import threading
+
 import z3  # at module top: a missing package fails the import (registry)
 
 from tabula.synthesis.backends.smtlib import SmtLibSink
@@ -29,7 +31,23 @@ from tabula.synthesis.bounded.pb import Formula, normalize
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status
 
-__all__ = ["Z3Backend", "Z3Run"]
+__all__ = ["Z3Backend", "Z3Run", "WATCHDOG_GRACE"]
+
+WATCHDOG_GRACE = 0.25
+"""Seconds past its own timeout after which a Z3 check is interrupted (Z3 does not always stop)."""
+
+
+def _check(solver, seconds: float) -> object:
+    """``solver.check()`` under its own ``timeout`` of ``seconds``, with a watchdog that interrupts
+    Z3's context if the check runs :data:`WATCHDOG_GRACE` seconds past it (it then answers unknown)."""
+    solver.set("timeout", max(1, int(seconds * 1000)))
+    timer = threading.Timer(seconds + WATCHDOG_GRACE, solver.ctx.interrupt)
+    timer.daemon = True
+    timer.start()
+    try:
+        return solver.check()
+    finally:
+        timer.cancel()
 
 
 class Z3Run:
@@ -48,6 +66,8 @@ class Z3Run:
         self.value = None
         self.solver: z3.Solver | None = None
         self.sent = (0, 0)  # declarations and assertions the incremental solver has
+        self.hints: list[int] = []
+        self.objective_bound = None  # Z3's MaxSAT engine reports no bound here
 
     def soft(self, terms) -> str:
         """``minimize sum(c * x)`` as weighted soft clauses (the constant part dropped)."""
@@ -63,12 +83,12 @@ class Z3Run:
 
     def minimize(self, terms, seconds: float) -> tuple[Status, Solution | None]:
         opt = z3.Optimize()
-        opt.set("timeout", max(1, int(seconds * 1000)))
         opt.set("random_seed", self.seed)
         if self.engine:
             opt.set("maxsat_engine", self.engine)
         opt.from_string(self.sink.text() + self.soft(terms))
-        answer = opt.check()
+        self._warm(opt)
+        answer = _check(opt, seconds)
         if answer == z3.unsat:
             self.value = None
             return Status.infeasible, None
@@ -88,12 +108,12 @@ class Z3Run:
         if self.solver is None:
             self.solver = z3.SolverFor("QF_FD")  # Booleans and pseudo-Boolean constraints: the SAT core
             self.solver.set("random_seed", self.seed)
-        self.solver.set("timeout", max(1, int(seconds * 1000)))
         decls, body = self.sink.decls, self.sink.body
         d0, b0 = self.sent
         self.solver.from_string("\n".join(decls[d0:] + body[b0:]))
         self.sent = (len(decls), len(body))
-        answer = self.solver.check()
+        self._warm(self.solver)
+        answer = _check(self.solver, seconds)
         if answer == z3.sat:
             self._read(self.solver.model())
             return Status.feasible, decode(self.encoding, self.value)
@@ -101,7 +121,13 @@ class Z3Run:
         return (Status.infeasible if answer == z3.unsat else Status.timeout), None
 
     def hint(self, lits) -> None:
-        """Z3's optimiser takes no solution hints; the cost bound the driver adds does the work."""
+        """A warm start: the next checks start from these values (``set_initial_value``)."""
+        self.hints = [lit for lit in dict.fromkeys(lits) if abs(lit) > 1]
+
+    def _warm(self, solver) -> None:
+        names = self.sink.symbols
+        for lit in self.hints:
+            solver.set_initial_value(z3.Bool(names[abs(lit)]), z3.BoolVal(lit > 0))
 
     def _read(self, model) -> None:
         truth = {d.name(): z3.is_true(model[d]) for d in model.decls()}

@@ -1,9 +1,13 @@
-"""Driving a solver over the bounded encoding: the bound loop, then tie-breaking, for any solver.
+"""Driving a solver over the bounded encoding: a first answer, the bound loop, then tie-breaking.
 
-The driver solves at bound ``N`` and stops once ``min(structural_bound, cost_bound(C)) <= N`` for
-the optimum ``C`` at ``N``: then no longer trace is cheaper, or as cheap and shorter, and only then
-is the status ``optimal`` (``encodings/README.md``, "The bound N"). Infeasible at the structural
-bound is infeasible; a relaxed solve then names the first requirement that cannot be met.
+A fast first answer (the beam search of :mod:`tabula.synthesis.search.beam`) bounds the cost from
+above and is handed to the solver as a hint; the admissible cost bound of the exact search at the
+empty prefix bounds it from below (both redundant: they cut no optimum). The driver then solves at
+bound ``N`` and stops once ``min(structural_bound, cost_bound(C)) <= N`` for the optimum ``C`` at
+``N``: then no longer trace is cheaper, or as cheap and shorter (``encodings/README.md``, "The bound
+N"). Infeasible at the structural bound is infeasible; a relaxed solve then names the first
+requirement that cannot be met. The status is ``optimal`` only once the tie-break is proved too; a
+time limit ends in ``feasible`` with the best trace and a proven lower bound, or in ``timeout``.
 """
 
 from __future__ import annotations
@@ -20,12 +24,19 @@ from tabula.synthesis.bounded.decode import Solution
 from tabula.synthesis.bounded.encoding import Encoding
 from tabula.synthesis.bounded.pb import truth
 from tabula.synthesis.bounded.tiebreak import TieBreak
+from tabula.synthesis.search.beam import first_answer
+from tabula.synthesis.search.bounds import Bounds
+from tabula.synthesis.search.space import Space
+from tabula.synthesis.search.tables import Tables
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status
 
 __all__ = ["SolverRun", "SolverFactory", "Driver", "BoundedBackend"]
 
 logger = logging.getLogger(__name__)
+
+BEAM_SHARE = 0.1
+"""At most this share of the time limit goes to the first answer."""
 
 
 class SolverRun(Protocol):
@@ -52,6 +63,9 @@ class SolverRun(Protocol):
     def hint(self, lits: Sequence[int]) -> None:
         """Literals a good solution makes true (a solver may start its search from them)."""
 
+    objective_bound: int | None
+    """After :meth:`minimize`: a proven lower bound on the objective, if the solver gives one."""
+
 
 SolverFactory = Callable[[TraceProblem, Analysis, int, bool], SolverRun]
 """``(problem, analysis, N, relaxed)`` -> a solver holding that encoding."""
@@ -67,7 +81,7 @@ class _Settled:
 
 
 class Driver:
-    """The bound loop (see the module docstring) and the tie-breaking phase, for any solver."""
+    """The first answer, the bound loop and the tie-breaking phase (see the module docstring)."""
 
     def __init__(self, problem: TraceProblem, factory: SolverFactory, name: str, time_limit: float) -> None:
         self.problem = problem
@@ -76,55 +90,88 @@ class Driver:
         self.time_limit = time_limit
         self.calls = 0
         self.started = time.perf_counter()
+        self.lower = 0
+        """A proven lower bound on the optimal cost."""
 
     def run(self) -> Answer:
         self.started = time.perf_counter()
         analysis = analyse(self.problem)
         if analysis.reason:
             return Answer(Status.infeasible, reason=analysis.reason, nodes=self.calls)
-        settled = self._bound_loop(analysis)
+        first = self._first_answer()
+        settled = self._bound_loop(analysis, first)
         if isinstance(settled, Answer):
             return settled
         run, best = settled.run, settled.best
+        self.lower = best.cost
         enc = run.encoding
         enc.fix_cost_and_length(best.cost, best.length)
         tie = TieBreak(enc, best.length)
         run.hint(best.literals(enc) + [tie.literal(t, g) for t, g in enumerate(best.indices)])
-        best = self._lex_by_search(run, tie, best) if run.lex_by_search else self._lex_by_weights(run, tie, best)
-        return self._answer(Status.optimal, best, settled.bound)
+        lex = self._lex_by_search if run.lex_by_search else self._lex_by_weights
+        best, proved = lex(run, tie, best)
+        if proved:
+            return self._answer(Status.optimal, best, settled.bound)
+        return self._answer(Status.feasible, best, settled.bound,
+                            "time limit reached after the optimal cost was proved, before the tie-break was settled")
 
-    def _bound_loop(self, analysis: Analysis) -> Answer | _Settled:
+    def _first_answer(self) -> Solution | None:
+        """The beam search's trace (an upper bound and a hint), and the exact search's admissible
+        bound at the empty prefix (``self.lower``)."""
+        tables = Tables(self.problem)
+        self.lower = max(0, Bounds(tables).evaluate(Space(tables).root())[0])
+        found = first_answer(tables, self.started + BEAM_SHARE * self.time_limit, lower=self.lower)
+        if found is None:
+            return None
+        cost, built = found
+        return Solution(built.indices, built.trace, cost, len(built.indices), built.prefix, built.close, built.rejoin)
+
+    def _bound_loop(self, analysis: Analysis, incumbent: Solution | None) -> Answer | _Settled:
         """Solve at growing bounds until the optimum at ``N`` is proved the optimum over all lengths."""
         N = analysis.initial_bound()
-        incumbent: Solution | None = None
         while True:
             started = time.perf_counter()
             run = self.factory(self.problem, analysis, N, False)
-            if incumbent is not None:  # representable at the larger bound: the optimum is no dearer
-                run.encoding.formula.linear(run.encoding.cost_terms, None, incumbent.cost)
-                run.hint(incumbent.literals(run.encoding))
-            status, best = run.minimize(run.encoding.objective(), self.remaining())
+            enc = run.encoding
+            if incumbent is not None:  # an admissible trace: the optimum is no dearer
+                enc.formula.linear(enc.cost_terms, None, incumbent.cost)
+                if len(incumbent.prefix) <= N:
+                    run.hint(incumbent.literals(enc))
+            if self.lower > 0:
+                enc.formula.linear(enc.cost_terms, self.lower, None)
+            status, best = run.minimize(enc.objective(), self.remaining())
             self.calls += 1
             logger.debug("%s: N=%d %s cost=%s length=%s %.1fms", self.name, N, status.value, best and best.cost,
                          best and best.length, 1000 * (time.perf_counter() - started))
-            if status is Status.timeout:  # the trace found at a smaller bound, if any, is the best one
-                return self._answer(Status.timeout, incumbent, N, "time limit reached before optimality was proved"
-                                    if incumbent else "time limit reached before any trace was found")
-            if status is Status.feasible:
-                return self._answer(Status.timeout, best, N, "time limit reached before optimality was proved")
+            if status in (Status.timeout, Status.feasible):
+                return self._stopped(analysis, run, N, _cheaper(best, incumbent))
             if status is Status.infeasible:
                 if N >= analysis.structural_bound:
+                    if incumbent is not None:
+                        raise SynthesisError(f"{self.name}: no trace at the structural bound, but {incumbent.trace} is admissible")
                     return Answer(Status.infeasible, reason=self.explain(analysis), nodes=self.calls, length_bound=N)
                 N = min(analysis.structural_bound, 2 * N)
                 continue
             assert best is not None
+            self.lower = max(self.lower, min(best.cost, _beyond(analysis, N)))
             need = analysis.cost_bound(best.cost)
             if need <= N:
                 return _Settled(run, best, N)
             N = min(need, 2 * N)  # a cheaper trace at a larger bound may lower the bound again
-            incumbent = best
+            incumbent = _cheaper(best, incumbent)
 
-    def _lex_by_weights(self, run: SolverRun, tie: TieBreak, best: Solution) -> Solution:
+    def _stopped(self, analysis: Analysis, run: SolverRun, N: int, best: Solution | None) -> Answer:
+        """Out of time in the bound loop: the best trace known and the lower bound proved so far."""
+        bound = getattr(run, "objective_bound", None)
+        if bound is not None:  # no trace within N costs less; longer ones cost at least lower_bound(n)
+            M = run.encoding.max_length + 1
+            self.lower = max(self.lower, min(bound // M, _beyond(analysis, N)))
+        if best is None:
+            return Answer(Status.timeout, reason="time limit reached before any trace was found", nodes=self.calls,
+                          length_bound=N, lower_bound=self.lower)
+        return self._answer(Status.feasible, best, N, "time limit reached before optimality was proved")
+
+    def _lex_by_weights(self, run: SolverRun, tie: TieBreak, best: Solution) -> tuple[Solution, bool]:
         for t0, t1 in tie.chunks():
             started = time.perf_counter()
             status, better = run.minimize(tie.weights(t0, t1), self.remaining())
@@ -132,22 +179,24 @@ class Driver:
             logger.debug("%s: lex [%d,%d) %s %.1fms", self.name, t0, t1, status.value,
                          1000 * (time.perf_counter() - started))
             if status not in (Status.optimal, Status.feasible) or better is None:
-                break  # out of time: the cost is still proved minimal
+                return best, False  # out of time: the cost is still proved minimal
             best = better
             if status is not Status.optimal:
-                break
+                return best, False
             tie.fix(t0, best.indices[t0:t1])
-        return best
+        return best, True
 
-    def _lex_by_search(self, run: SolverRun, tie: TieBreak, best: Solution) -> Solution:
+    def _lex_by_search(self, run: SolverRun, tie: TieBreak, best: Solution) -> tuple[Solution, bool]:
         while True:
             tie.require_smaller(best.indices)
             started = time.perf_counter()
             status, better = run.satisfy(self.remaining())
             self.calls += 1
             logger.debug("%s: lex %s %.1fms", self.name, status.value, 1000 * (time.perf_counter() - started))
+            if status is Status.infeasible:
+                return best, True  # none smaller
             if status is not Status.feasible or better is None:
-                return best  # none smaller (or out of time: the cost is still proved minimal)
+                return best, False  # out of time: the cost is still proved minimal
             best = better
 
     def remaining(self) -> float:
@@ -176,8 +225,20 @@ class Driver:
 
     def _answer(self, status: Status, best: Solution | None, N: int, reason: str | None = None) -> Answer:
         if best is None:
-            return Answer(status, reason=reason, nodes=self.calls, length_bound=N)
-        return Answer(status, best.trace, reason, self.calls, N, encoded_cost=best.cost)
+            return Answer(status, reason=reason, nodes=self.calls, length_bound=N, lower_bound=self.lower)
+        return Answer(status, best.trace, reason, self.calls, N, encoded_cost=best.cost, lower_bound=self.lower)
+
+
+def _cheaper(a: Solution | None, b: Solution | None) -> Solution | None:
+    if a is None or (b is not None and (b.cost, b.length) < (a.cost, a.length)):
+        return b
+    return a
+
+
+def _beyond(analysis: Analysis, N: int) -> int:
+    """The least cost of a trace with more than ``N`` first-visit positions (as the bound loop knows it)."""
+    costs = [analysis.lower_bound(n) for n in range(N + 1, analysis.structural_bound + 1)]
+    return min((c for c in costs if c is not None), default=1 << 60)
 
 
 class BoundedBackend(TimedBackend):

@@ -17,19 +17,21 @@ from tabula.synthesis.search.traces import Built, build
 
 __all__ = ["first_answer", "WIDTH"]
 
-WIDTH = 12
-"""Prefixes kept per layer."""
+WIDTH = 4
+"""Prefixes kept per layer (measured over the reference suite and the ladder: 4 finds a trace for
+every problem, within 3% of the optimum in total, at a third of the time 12 takes)."""
 
 
-def first_answer(tables: Tables, deadline: float, width: int = WIDTH) -> tuple[int, Built] | None:
-    """The cheapest trace the beam finds before ``deadline``, with its cost; None if it finds none."""
+def first_answer(tables: Tables, deadline: float, width: int = WIDTH, lower: int = 0) -> tuple[int, Built] | None:
+    """The cheapest trace the beam finds before ``deadline``, with its cost; None if it finds none.
+    It stops early at a trace of cost ``lower`` (a proven lower bound: nothing cheaper exists)."""
     space = Space(tables)
     bounds = Bounds(tables)
     layer = [(0, (), space.root())]
     best: tuple[int, tuple, tuple, object] | None = None
     depth_cap = 4 * (tables.m + tables.k + len(tables.p.detached) + 2) + 8
     for _ in range(depth_cap):
-        if not layer or time.perf_counter() > deadline:
+        if not layer or time.perf_counter() > deadline or (best is not None and best[0] <= lower):
             break
         ranked: dict[tuple, tuple] = {}
         for g, labels, key in layer:

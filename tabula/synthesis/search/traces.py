@@ -23,15 +23,22 @@ class Built:
 
     trace: Trace
     indices: tuple[int, ...]
+    prefix: tuple[int, ...] = ()
+    """The first visits' candidate indices."""
+    close: int | None = None
+    """The position in ``prefix`` of the move the lasso closes at."""
+    rejoin: str | None = None
+    """The place the final move rejoins an earlier program at."""
 
 
 def build(t: Tables, labels: list[int], key: tuple, edge: Edge) -> Built:
     """The trace whose first visits are ``labels``, ended by ``edge`` from ``key``."""
     firsts = list(dict.fromkeys(t.move_target[c] for c in labels if t.is_move[c]))
     indices = list(labels)
-    loop_start = None
+    loop_start = start = rejoin = None
     if edge.kind == REJOIN:
         indices.append(edge.label)
+        rejoin = t.targets[t.move_target[edge.label]]
     elif edge.kind == CLOSE:
         start = next(i for i, c in enumerate(labels) if t.is_move[c] and t.move_target[c] == t.move_target[edge.label])
         indices.extend(_replay(t, labels, start))
@@ -42,7 +49,7 @@ def build(t: Tables, labels: list[int], key: tuple, edge: Edge) -> Built:
         loop_start=loop_start,
         rejoins=edge.kind == REJOIN,
     )
-    return Built(trace, tuple(indices))
+    return Built(trace, tuple(indices), tuple(labels), start, rejoin)
 
 
 def _replay(t: Tables, labels: list[int], start: int) -> list[int]:
