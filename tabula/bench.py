@@ -44,7 +44,8 @@ class Job:
 
 @dataclass(frozen=True)
 class Row:
-    """One problem on one backend: status, cost and the median time over the repeats."""
+    """One problem on one backend: status, cost, the gap to the proven lower bound (0: optimal cost;
+    None: no bound) and the median time over the repeats."""
 
     job: str
     backend: str
@@ -52,6 +53,7 @@ class Row:
     cost: int | None
     median_ms: float
     agree: bool = True
+    gap: int | None = None
 
 
 def _outcomes(path: str | Path) -> tuple[Case, tuple[Outcome, ...]]:
@@ -170,9 +172,15 @@ def run(
     repeat: int = 3,
     time_limit: float | None = None,
     progress: Callable[[int, int, str], None] | None = None,
+    workers: int = 1,
 ) -> list[Row]:
-    """Solve every job with every backend; rows in job order, backends in the given order."""
-    solvers = [(name, get_backend(name)) for name in backends]
+    """Solve every job with every backend; rows in job order, backends in the given order.
+    ``workers``: CP-SAT's search workers."""
+    from tabula.synthesis.limits import check_time_limit
+
+    if time_limit is not None:
+        time_limit = check_time_limit(time_limit)
+    solvers = [(name, get_backend(name, **({"workers": workers} if name == "cpsat" else {}))) for name in backends]
     rows: list[Row] = []
     total = len(jobs) * len(solvers)
     for i, job in enumerate(jobs):
@@ -182,7 +190,7 @@ def run(
                 progress(i * len(solvers) + j, total, f"{job.name} / {name}")
             result, median = _time(solver, job.problem, repeat, time_limit)
             cost = result.cost.total if result.cost else None
-            group.append(Row(job.name, name, result.status.value, cost, median))
+            group.append(Row(job.name, name, result.status.value, cost, median, gap=result.gap))
         proven = [(r.status, r.cost) for r in group if r.status in (Status.optimal.value, Status.infeasible.value)]
         agree = len(set(proven)) <= 1
         rows.extend(Row(**{**r.__dict__, "agree": agree}) for r in group)

@@ -29,7 +29,7 @@ from tabula.model import Case, Domain, Hints, Penalties, PolylineSketch, Recordi
 from tabula.model.case import MapRef
 from tabula.model.program import Program
 from tabula.sketch import Waypoints, waypoints_from_regions
-from tabula.synthesis import SynthesisResult, TraceProblem, build_problem, get_backend
+from tabula.synthesis import Backend, SynthesisResult, TraceProblem, build_problem, get_backend
 
 __all__ = ["Outcome", "Session", "HintSource"]
 
@@ -74,7 +74,7 @@ class Session:
         world: World,
         penalties: Penalties | None = None,
         *,
-        backend: str = "astar",
+        backend: str | Backend = "astar",
         hints: HintSource | None = None,
         map_ref: MapRef | None = None,
         time_limit: float | None = None,
@@ -82,7 +82,7 @@ class Session:
         self.domain = domain
         self.initial_world = world
         self.penalties = penalties or Penalties()
-        self.backend = get_backend(backend)
+        self.backend = get_backend(backend) if isinstance(backend, str) else backend
         self.hint_source = hints or _parse_with_language
         self.map_ref = map_ref
         self.bounds = None  # the occupancy map polyline sketches must stay on, if any

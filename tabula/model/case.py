@@ -47,13 +47,21 @@ class Recording(Frozen):
     sketch: Sketch
 
 
+PENALTY_MIN = 0
+"""The smallest penalty weight (docs/formats.md, "penalties")."""
+
+PENALTY_MAX = 1000
+"""The largest penalty weight: every cost, bound and solver objective the backends compute stays far
+inside the integer ranges of CP-SAT and Z3 below it, and all backends agree across the range."""
+
+
 class Penalties(Frozen):
     """Penalty weights of the trace cost (docs/semantics.md, "Cost"); all default to 1."""
 
-    creation: int = Field(default=1, ge=0)
-    duplicate_creation: int = Field(default=1, ge=0)
-    new_action: int = Field(default=1, ge=0)
-    empty_waypoint: int = Field(default=1, ge=0)
+    creation: int = Field(default=1, ge=PENALTY_MIN, le=PENALTY_MAX)
+    duplicate_creation: int = Field(default=1, ge=PENALTY_MIN, le=PENALTY_MAX)
+    new_action: int = Field(default=1, ge=PENALTY_MIN, le=PENALTY_MAX)
+    empty_waypoint: int = Field(default=1, ge=PENALTY_MIN, le=PENALTY_MAX)
 
 
 class MapRef(Frozen):

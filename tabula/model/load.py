@@ -20,7 +20,7 @@ from pydantic import BaseModel, ValidationError
 
 from tabula.errors import CaseFormatError, DomainError, InputError, SketchError, WorldError
 from tabula.files import CASE_FILE_LIMIT, read_text
-from tabula.model.case import Case, MapRef, Penalties, PolylineSketch, Recording, RegionSketch, SketchPoint
+from tabula.model.case import PENALTY_MAX, Case, MapRef, Penalties, PolylineSketch, Recording, RegionSketch, SketchPoint
 from tabula.model.domain import Domain
 from tabula.model.world import Region, World, WorldObject
 
@@ -245,6 +245,8 @@ def _penalty(value: Any, where: str) -> int:
         raise CaseFormatError(where, value, "must be a whole number")
     if value < 0:
         raise InputError(where, value, "penalty must not be negative")
+    if value > PENALTY_MAX:
+        raise InputError(where, value, f"penalty must be at most {PENALTY_MAX}")
     return value
 
 

@@ -2,11 +2,11 @@
 
 from tabula.synthesis.checker import Report, check, evaluate
 from tabula.synthesis.problem import TraceProblem, build_problem
-from tabula.synthesis.registry import BACKENDS, available_backends, get_backend
+from tabula.synthesis.registry import BACKENDS, Backend, available_backends, get_backend
 from tabula.synthesis.result import Cost, Stats, Status, SynthesisResult
 
 __all__ = [
-    "BACKENDS", "Cost", "Report", "Stats", "Status", "SynthesisResult", "TraceProblem", "available_backends",
+    "BACKENDS", "Backend", "Cost", "Report", "Stats", "Status", "SynthesisResult", "TraceProblem", "available_backends",
     "build_problem", "check", "evaluate", "get_backend", "solve",
 ]
 

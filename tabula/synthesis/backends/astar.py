@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import time
 
+from tabula.errors import InputError
 from tabula.synthesis.backends.base import Answer, TimedBackend, impossible_requirement, unmet_requirement
+from tabula.synthesis.limits import check_time_limit
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status
 from tabula.synthesis.search.beam import first_answer
@@ -20,11 +22,11 @@ from tabula.synthesis.search.tables import Tables
 
 __all__ = ["AStarBackend"]
 
-EXACT_FIRST = 0.4
+EXACT_FIRST = 0.3
 """The exact search runs alone for this share of the time limit before the fast first answer."""
 
-BEAM_SHARE = 0.2
-"""At most this share of the time limit goes to the fast first answer."""
+BEAM_SHARE = 0.5
+"""At most this share of the time left then goes to the fast first answer."""
 
 
 class AStarBackend(TimedBackend):
@@ -33,8 +35,10 @@ class AStarBackend(TimedBackend):
     name = "astar"
 
     def __init__(self, node_limit: int = 2_000_000, time_limit: float = 60.0) -> None:
+        if isinstance(node_limit, bool) or not isinstance(node_limit, int) or node_limit < 0:
+            raise InputError("node_limit", node_limit, "a node limit must be a whole number >= 0")
         self.node_limit = node_limit
-        self.time_limit = time_limit
+        self.time_limit = check_time_limit(time_limit)
 
     def search(self, problem: TraceProblem, time_limit: float) -> Answer:
         started = time.perf_counter()
@@ -46,7 +50,8 @@ class AStarBackend(TimedBackend):
         exact = Search(tables)
         outcome = exact.run(Limits(started + EXACT_FIRST * time_limit, self.node_limit))
         if not outcome.exact:  # not proved early: get a trace fast, then go on
-            first = first_answer(tables, min(deadline, time.perf_counter() + BEAM_SHARE * time_limit))
+            now = time.perf_counter()
+            first = first_answer(tables, now + BEAM_SHARE * max(0.0, deadline - now))
             outcome = exact.run(Limits(deadline, self.node_limit), first)
         return _answer(problem, outcome)
 

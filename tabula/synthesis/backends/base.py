@@ -15,6 +15,7 @@ from typing import ClassVar, Sequence
 from tabula.errors import SynthesisError
 from tabula.model.trace import Trace
 from tabula.synthesis.checker import evaluate
+from tabula.synthesis.limits import check_time_limit
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Stats, Status, SynthesisResult
 
@@ -104,8 +105,9 @@ class TimedBackend:
         raise NotImplementedError
 
     def solve(self, problem: TraceProblem, *, time_limit: float | None = None) -> SynthesisResult:
+        seconds = self.time_limit if time_limit is None else check_time_limit(time_limit)
         started = time.perf_counter()
-        answer = self.search(problem, time_limit or self.time_limit)
+        answer = self.search(problem, seconds)
         stats = Stats(backend=self.name, seconds=time.perf_counter() - started, nodes=answer.nodes,
                       length_bound=answer.length_bound, lower_bound=answer.lower_bound)
         return assemble(problem, answer, stats)
@@ -124,6 +126,7 @@ def assemble(problem: TraceProblem, answer: Answer, stats: Stats) -> SynthesisRe
     claimed = answer.encoded_cost
     if claimed is not None:
         if status is not Status.optimal and report.violations:
+            status = Status.timeout if status is Status.feasible else status
             return SynthesisResult(status=status, reason=reason, stats=stats)
         total = report.cost.total
         if report.violations or total > claimed or (status is Status.optimal and total != claimed):

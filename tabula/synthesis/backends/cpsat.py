@@ -9,7 +9,8 @@ and actions, then END to the last position) is an ``AddAutomaton`` over each pos
 objective ``cost * M + length`` is minimised exactly; the tie-breaking phase minimises
 lexicographic weights over the whole trace in the same model (with the optimum as a solution hint).
 
-Deterministic: one worker, ``random_seed = 0``; and the answer is the unique lexicographically
+Deterministic by default: one worker, ``random_seed = 0``; ``workers`` (``--workers``) lets CP-SAT
+run a portfolio of several, whose timing varies, while the answer is the unique lexicographically
 smallest optimal trace anyway.
 """
 
@@ -25,6 +26,7 @@ from tabula.synthesis.bounded.decode import Solution, decode
 from tabula.synthesis.bounded.driver import BoundedBackend
 from tabula.synthesis.bounded.encoding import Encoding
 from tabula.synthesis.bounded.pb import BaseSink, Formula, normalize
+from tabula.synthesis.limits import check_workers
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status
 
@@ -81,9 +83,10 @@ class CpSatRun:
     lex_by_search = False  # one optimisation over lexicographic weights proves the order directly
 
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
-                 workers: int, seed: int) -> None:
+                 workers: int, seed: int, deadline: float | None = None) -> None:
         self.sink = CpSatSink()
         self.formula = Formula(self.sink, problem)
+        self.formula.pool.deadline = deadline
         self.encoding = Encoding(problem, analysis, N, self.formula, relaxed=relaxed)
         self.workers = workers
         self.seed = seed
@@ -144,8 +147,9 @@ class CpSatBackend(BoundedBackend):
 
     def __init__(self, *, time_limit: float = 60.0, workers: int = 1, seed: int = 0) -> None:
         super().__init__(time_limit=time_limit)
-        self.workers = workers
+        self.workers = check_workers(workers)
         self.seed = seed
 
-    def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool) -> CpSatRun:
-        return CpSatRun(problem, analysis, N, relaxed, workers=self.workers, seed=self.seed)
+    def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool,
+                deadline: float | None = None) -> CpSatRun:
+        return CpSatRun(problem, analysis, N, relaxed, workers=self.workers, seed=self.seed, deadline=deadline)

@@ -6,6 +6,8 @@ first visits) and parsed by Z3 itself, an order of magnitude faster than buildin
 through the Python API. The optimum is one ``z3.Optimize`` call over weighted soft constraints (a
 term ``c * x`` is the soft clause ``not x`` of weight ``c``): Z3's MaxSAT engine (MaxRes) proves
 the lower bound itself, which measured faster than iterating a bound on the cost or ``minimize``.
+It runs in a child process that is killed if it outlives its time limit (:mod:`.z3_child`), since
+``Optimize.check`` can ignore both its timeout and an interrupt.
 The tie-breaking phase asks one incremental ``QF_FD`` solver (only new constraints are parsed) for
 a lexicographically smaller trace until it answers ``unsat``.
 
@@ -23,6 +25,7 @@ import threading
 import z3  # at module top: a missing package fails the import (registry)
 
 from tabula.synthesis.backends.smtlib import SmtLibSink
+from tabula.synthesis.backends.z3_child import optimize
 from tabula.synthesis.bounded.analysis import Analysis
 from tabula.synthesis.bounded.decode import Solution, decode
 from tabula.synthesis.bounded.driver import BoundedBackend
@@ -57,9 +60,10 @@ class Z3Run:
     lex_by_search = True  # an incremental solver answers "anything smaller?" faster than Optimize
 
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
-                 seed: int, engine: str) -> None:
+                 seed: int, engine: str, deadline: float | None = None) -> None:
         self.sink = SmtLibSink(dialect="z3")
         self.formula = Formula(self.sink, problem)
+        self.formula.pool.deadline = deadline
         self.encoding = Encoding(problem, analysis, N, self.formula, relaxed=relaxed)
         self.seed = seed
         self.engine = engine
@@ -82,26 +86,19 @@ class Z3Run:
         return "\n".join(out)
 
     def minimize(self, terms, seconds: float) -> tuple[Status, Solution | None]:
-        opt = z3.Optimize()
-        opt.set("random_seed", self.seed)
-        if self.engine:
-            opt.set("maxsat_engine", self.engine)
-        opt.from_string(self.sink.text() + self.soft(terms))
-        self._warm(opt)
-        answer = _check(opt, seconds)
-        if answer == z3.unsat:
+        """One optimisation, in a child process killed if it overruns (:mod:`.z3_child`)."""
+        names = self.sink.symbols
+        hints = [(names[abs(lit)], lit > 0) for lit in self.hints]
+        answer, values = optimize(self.sink.text() + self.soft(terms), names, seconds, seed=self.seed,
+                                  engine=self.engine, hints=hints)
+        if answer == "unsat":
             self.value = None
             return Status.infeasible, None
-        model = None
-        try:
-            model = opt.model()
-        except z3.Z3Exception:
-            model = None
-        if model is None or (answer != z3.sat and len(model) == 0):
+        if values is None:
             self.value = None
             return Status.timeout, None
-        self._read(model)
-        return (Status.optimal if answer == z3.sat else Status.feasible), decode(self.encoding, self.value)
+        self.value = lambda var: bool(values[var])
+        return (Status.optimal if answer == "sat" else Status.feasible), decode(self.encoding, self.value)
 
     def satisfy(self, seconds: float) -> tuple[Status, Solution | None]:
         """Check the constraints so far with one incremental solver (only new text is parsed)."""
@@ -152,5 +149,6 @@ class Z3Backend(BoundedBackend):
         self.seed = seed
         self.engine = engine
 
-    def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool) -> Z3Run:
-        return Z3Run(problem, analysis, N, relaxed, seed=self.seed, engine=self.engine)
+    def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool,
+                deadline: float | None = None) -> Z3Run:
+        return Z3Run(problem, analysis, N, relaxed, seed=self.seed, engine=self.engine, deadline=deadline)

@@ -22,8 +22,10 @@ from tabula.synthesis.backends.base import Answer, TimedBackend, unmet_requireme
 from tabula.synthesis.bounded.analysis import Analysis, analyse
 from tabula.synthesis.bounded.decode import Solution
 from tabula.synthesis.bounded.encoding import Encoding
-from tabula.synthesis.bounded.pb import truth
+from tabula.synthesis.bounded.pb import OutOfTime, truth
 from tabula.synthesis.bounded.tiebreak import TieBreak
+from tabula.synthesis.checker import evaluate
+from tabula.synthesis.limits import check_time_limit
 from tabula.synthesis.search.beam import first_answer
 from tabula.synthesis.search.bounds import Bounds
 from tabula.synthesis.search.space import Space
@@ -36,7 +38,10 @@ __all__ = ["SolverRun", "SolverFactory", "Driver", "BoundedBackend"]
 logger = logging.getLogger(__name__)
 
 BEAM_SHARE = 0.1
-"""At most this share of the time limit goes to the first answer."""
+"""This share of the time limit (at least :data:`BEAM_FLOOR` seconds, at most half the limit) goes to
+the first answer at most."""
+
+BEAM_FLOOR = 0.25
 
 
 class SolverRun(Protocol):
@@ -67,8 +72,9 @@ class SolverRun(Protocol):
     """After :meth:`minimize`: a proven lower bound on the objective, if the solver gives one."""
 
 
-SolverFactory = Callable[[TraceProblem, Analysis, int, bool], SolverRun]
-"""``(problem, analysis, N, relaxed)`` -> a solver holding that encoding."""
+SolverFactory = Callable[..., SolverRun]
+"""``(problem, analysis, N, relaxed, deadline=None)`` -> a solver holding that encoding (building it
+past ``deadline`` raises :class:`~tabula.synthesis.bounded.pb.OutOfTime`)."""
 
 
 @dataclass(frozen=True)
@@ -106,10 +112,13 @@ class Driver:
         self.lower = best.cost
         enc = run.encoding
         enc.fix_cost_and_length(best.cost, best.length)
-        tie = TieBreak(enc, best.length)
-        run.hint(best.literals(enc) + [tie.literal(t, g) for t, g in enumerate(best.indices)])
-        lex = self._lex_by_search if run.lex_by_search else self._lex_by_weights
-        best, proved = lex(run, tie, best)
+        try:
+            tie = TieBreak(enc, best.length)
+            run.hint(best.literals(enc) + [tie.literal(t, g) for t, g in enumerate(best.indices)])
+            lex = self._lex_by_search if run.lex_by_search else self._lex_by_weights
+            best, proved = lex(run, tie, best)
+        except OutOfTime:  # building the tie-breaking constraints ran past the limit
+            proved = False
         if proved:
             return self._answer(Status.optimal, best, settled.bound)
         return self._answer(Status.feasible, best, settled.bound,
@@ -120,7 +129,8 @@ class Driver:
         bound at the empty prefix (``self.lower``)."""
         tables = Tables(self.problem)
         self.lower = max(0, Bounds(tables).evaluate(Space(tables).root())[0])
-        found = first_answer(tables, self.started + BEAM_SHARE * self.time_limit, lower=self.lower)
+        budget = max(BEAM_SHARE * self.time_limit, min(BEAM_FLOOR, 0.5 * self.time_limit))
+        found = first_answer(tables, self.started + budget, lower=self.lower)
         if found is None:
             return None
         cost, built = found
@@ -129,9 +139,17 @@ class Driver:
     def _bound_loop(self, analysis: Analysis, incumbent: Solution | None) -> Answer | _Settled:
         """Solve at growing bounds until the optimum at ``N`` is proved the optimum over all lengths."""
         N = analysis.initial_bound()
+        built: tuple[int, float] | None = None  # the last bound and how long its model took to build
+        run = None
         while True:
             started = time.perf_counter()
-            run = self.factory(self.problem, analysis, N, False)
+            if built is not None and started + built[1] * N / built[0] > self.started + self.time_limit:
+                return self._stopped(analysis, run, N, incumbent)  # no time left to build the next model
+            try:
+                run = self.factory(self.problem, analysis, N, False, deadline=self.started + self.time_limit)
+            except OutOfTime:
+                return self._stopped(analysis, None, N, incumbent)
+            built = (N, time.perf_counter() - started)
             enc = run.encoding
             if incumbent is not None:  # an admissible trace: the optimum is no dearer
                 enc.formula.linear(enc.cost_terms, None, incumbent.cost)
@@ -144,7 +162,7 @@ class Driver:
             logger.debug("%s: N=%d %s cost=%s length=%s %.1fms", self.name, N, status.value, best and best.cost,
                          best and best.length, 1000 * (time.perf_counter() - started))
             if status in (Status.timeout, Status.feasible):
-                return self._stopped(analysis, run, N, _cheaper(best, incumbent))
+                return self._stopped(analysis, run, N, _cheaper(self._admissible(best), incumbent))
             if status is Status.infeasible:
                 if N >= analysis.structural_bound:
                     if incumbent is not None:
@@ -160,9 +178,17 @@ class Driver:
             N = min(need, 2 * N)  # a cheaper trace at a larger bound may lower the bound again
             incumbent = _cheaper(best, incumbent)
 
-    def _stopped(self, analysis: Analysis, run: SolverRun, N: int, best: Solution | None) -> Answer:
+    def _admissible(self, best: Solution | None) -> Solution | None:
+        """A solver's trace from before a limit only if the checker admits it at its claimed cost
+        (an interrupted solver may hand back a model that is not one)."""
+        if best is None:
+            return None
+        report = evaluate(self.problem, best.trace)
+        return best if report.admissible and report.cost.total <= best.cost else None
+
+    def _stopped(self, analysis: Analysis, run: SolverRun | None, N: int, best: Solution | None) -> Answer:
         """Out of time in the bound loop: the best trace known and the lower bound proved so far."""
-        bound = getattr(run, "objective_bound", None)
+        bound = getattr(run, "objective_bound", None) if run is not None and run.encoding.bound == N else None
         if bound is not None:  # no trace within N costs less; longer ones cost at least lower_bound(n)
             M = run.encoding.max_length + 1
             self.lower = max(self.lower, min(bound // M, _beyond(analysis, N)))
@@ -247,10 +273,11 @@ class BoundedBackend(TimedBackend):
     name = "bounded"
 
     def __init__(self, *, time_limit: float = 60.0) -> None:
-        self.time_limit = time_limit
+        self.time_limit = check_time_limit(time_limit)
 
-    def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool) -> SolverRun:
-        """A solver holding the encoding of ``problem`` at bound ``N``."""
+    def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool,
+                deadline: float | None = None) -> SolverRun:
+        """A solver holding the encoding of ``problem`` at bound ``N`` (built before ``deadline``)."""
         raise NotImplementedError
 
     def search(self, problem: TraceProblem, time_limit: float) -> Answer:

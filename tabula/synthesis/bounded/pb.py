@@ -8,13 +8,15 @@ SMT-LIB text), which only maps these primitives onto a solver's own.
 
 from __future__ import annotations
 
+import time
+
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Iterable, Protocol, Sequence
 
 if TYPE_CHECKING:
     from tabula.synthesis.problem import TraceProblem
 
-__all__ = ["END", "TRUE", "FALSE", "Key", "K", "Sink", "BaseSink", "Pool", "Formula", "normalize", "truth"]
+__all__ = ["OutOfTime", "END", "TRUE", "FALSE", "Key", "K", "Sink", "BaseSink", "Pool", "Formula", "normalize", "truth"]
 
 END = -1
 """The candidate index of the padding symbol after the first visits."""
@@ -94,8 +96,17 @@ class BaseSink:
         pass
 
 
+class OutOfTime(Exception):
+    """Building a model ran past its deadline (:attr:`Pool.deadline`)."""
+
+
 class Pool:
-    """Typed variable pool: :class:`Key` -> positive integer variable, and back."""
+    """Typed variable pool: :class:`Key` -> positive integer variable, and back.
+
+    ``deadline`` (a ``time.perf_counter`` value, or None): declaring variables past it raises
+    :class:`OutOfTime`, so that building a model keeps to a time limit (checked every 1024 variables)."""
+
+    deadline: float | None = None
 
     def __init__(self, sink: Sink, problem: TraceProblem | None = None) -> None:
         self.sink = sink
@@ -113,6 +124,8 @@ class Pool:
         found = self._ids.get(key)
         if found is None:
             found = len(self._keys)
+            if not found & 1023 and self.deadline is not None and time.perf_counter() > self.deadline:
+                raise OutOfTime
             self._ids[key] = found
             self._keys.append(key)
             self.sink.new_var(found, key.name(self.problem))
