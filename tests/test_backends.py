@@ -41,9 +41,11 @@ def order_key(problem, result):
 
 
 def solve_all(problem, astar=None):
+    """A*, CP-SAT as configured by default (its lower bound from the exact search), and Z3 without
+    that bound, so that its proof does not depend on A*'s bounds."""
     results = {"astar": (astar or AStarBackend(time_limit=20)).solve(problem)}
-    for name in BOUNDED:
-        results[name] = get_backend(name).solve(problem)
+    results["cpsat"] = get_backend("cpsat").solve(problem)
+    results["z3"] = get_backend("z3", exact_bound=False).solve(problem)
     return results
 
 
@@ -230,15 +232,20 @@ def test_solving_is_deterministic(name):
 
 @pytest.mark.parametrize("penalties", [Penalties(empty_waypoint=0), Penalties(new_action=0)], ids=["ew0", "na0"])
 def test_zero_penalties_use_the_structural_bound(penalties):
-    """With free visits or free actions no cost bounds the trace length; the structural bound does."""
+    """With free visits or free actions no cost bounds the trace length (the structural bound does),
+    but a trace whose cost meets the proved lower bound, and fits within N, settles the bound loop:
+    every trace as cheap and no longer fits too."""
     p = build_problem(HOME, home_world(kitchen=("cabinets",), garage=()),
                       waypoints_from_regions(["garage", "kitchen", "garage"]),
                       hints(command("say", Speech(text="hello"))), penalties)
     analysis = analyse(p)
     results = solve_all(p)
     assert_agree(p, results)
-    assert analysis.cost_bound(results["cpsat"].cost.total) == analysis.structural_bound
-    assert results["cpsat"].stats.length_bound == analysis.structural_bound
+    assert analysis.cost_bound(results["z3"].cost.total) == analysis.structural_bound
+    for name in BOUNDED:
+        r = results[name]
+        assert r.stats.lower_bound == r.cost.total and len(r.trace.actions) <= r.stats.length_bound
+        assert r.stats.length_bound < analysis.structural_bound
 
 
 def test_bound_argument_on_a_reference_case():

@@ -145,8 +145,8 @@ class CpSatBackend(BoundedBackend):
 
     name = "cpsat"
 
-    def __init__(self, *, time_limit: float = 60.0, workers: int = 1, seed: int = 0) -> None:
-        super().__init__(time_limit=time_limit)
+    def __init__(self, *, time_limit: float = 60.0, workers: int = 1, seed: int = 0, exact_bound: bool = True) -> None:
+        super().__init__(time_limit=time_limit, exact_bound=exact_bound)
         self.workers = check_workers(workers)
         self.seed = seed
 

@@ -144,8 +144,8 @@ class Z3Backend(BoundedBackend):
 
     name = "z3"
 
-    def __init__(self, *, time_limit: float = 60.0, seed: int = 0, engine: str = "") -> None:
-        super().__init__(time_limit=time_limit)
+    def __init__(self, *, time_limit: float = 60.0, seed: int = 0, engine: str = "", exact_bound: bool = True) -> None:
+        super().__init__(time_limit=time_limit, exact_bound=exact_bound)
         self.seed = seed
         self.engine = engine
 

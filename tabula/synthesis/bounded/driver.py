@@ -89,11 +89,13 @@ class _Settled:
 class Driver:
     """The first answer, the bound loop and the tie-breaking phase (see the module docstring)."""
 
-    def __init__(self, problem: TraceProblem, factory: SolverFactory, name: str, time_limit: float) -> None:
+    def __init__(self, problem: TraceProblem, factory: SolverFactory, name: str, time_limit: float,
+                 exact_bound: bool = True) -> None:
         self.problem = problem
         self.factory = factory
         self.name = name
         self.time_limit = time_limit
+        self.exact_bound = exact_bound
         self.calls = 0
         self.started = time.perf_counter()
         self.lower = 0
@@ -128,12 +130,16 @@ class Driver:
         """The beam search's trace (an upper bound and a hint), and the exact search's admissible
         bound at the empty prefix (``self.lower``)."""
         tables = Tables(self.problem)
-        self.lower = max(0, Bounds(tables).evaluate(Space(tables).root())[0])
+        if self.exact_bound:
+            self.lower = max(0, Bounds(tables).evaluate(Space(tables).root())[0])
         budget = max(BEAM_SHARE * self.time_limit, min(BEAM_FLOOR, 0.5 * self.time_limit))
         found = first_answer(tables, self.started + budget, lower=self.lower)
         if found is None:
             return None
         cost, built = found
+        report = evaluate(self.problem, built.trace)
+        if not report.admissible or report.cost.total != cost:  # pragma: no cover - the checker is the judge
+            raise SynthesisError(f"{self.name}: the first answer {built.trace} is not admissible: {report.violations}")
         return Solution(built.indices, built.trace, cost, len(built.indices), built.prefix, built.close, built.rejoin)
 
     def _bound_loop(self, analysis: Analysis, incumbent: Solution | None) -> Answer | _Settled:
@@ -173,7 +179,8 @@ class Driver:
             assert best is not None
             self.lower = max(self.lower, min(best.cost, _beyond(analysis, N)))
             need = analysis.cost_bound(best.cost)
-            if need <= N:
+            if need <= N or (best.cost <= self.lower and best.length <= N):
+                # no cheaper trace at all, and every trace as cheap and no longer fits within N
                 return _Settled(run, best, N)
             N = min(need, 2 * N)  # a cheaper trace at a larger bound may lower the bound again
             incumbent = _cheaper(best, incumbent)
@@ -272,8 +279,11 @@ class BoundedBackend(TimedBackend):
 
     name = "bounded"
 
-    def __init__(self, *, time_limit: float = 60.0) -> None:
+    def __init__(self, *, time_limit: float = 60.0, exact_bound: bool = True) -> None:
         self.time_limit = check_time_limit(time_limit)
+        self.exact_bound = exact_bound
+        """Use the exact search's admissible cost bound at the empty prefix as a redundant lower
+        bound (faster; False keeps the solver's proof independent of it, for cross-checks)."""
 
     def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool,
                 deadline: float | None = None) -> SolverRun:
@@ -281,4 +291,4 @@ class BoundedBackend(TimedBackend):
         raise NotImplementedError
 
     def search(self, problem: TraceProblem, time_limit: float) -> Answer:
-        return Driver(problem, self.new_run, self.name, time_limit).run()
+        return Driver(problem, self.new_run, self.name, time_limit, self.exact_bound).run()
