@@ -18,8 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal, Mapping, Sequence
 
-import networkx as nx
-
 from tabula.model import World
 from tabula.model.program import START, Program
 from tabula.program.render import describe_event, to_networkx
@@ -113,6 +111,8 @@ def check_structure(
     """Every structural finding of ``program``; ``waypoints`` (recording index -> sketched regions) and
     ``world`` enable the regions check."""
     findings: list[Finding] = []
+    import networkx as nx  # here: networkx is slow to import and only this check needs it
+
     graph = to_networkx(program)
     reachable = nx.descendants(graph, program.initial) | {program.initial}
     for s in program.states:

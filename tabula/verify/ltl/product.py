@@ -11,9 +11,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
-from typing import Any
-
-import networkx as nx
+from typing import TYPE_CHECKING, Any
 
 from tabula.model import World
 from tabula.program.simulate import StepGraph
@@ -22,6 +20,9 @@ from tabula.verify.ltl.ast import Property
 from tabula.verify.ltl.nnf import Nnf, NUntil, nnf, untils
 from tabula.verify.ltl.semantics import AtomEvaluator
 from tabula.verify.ltl.tableau import Obligations, Tableau
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 __all__ = ["Counterexample", "PropertyResult", "check_property", "Product", "explore_product", "find_lasso"]
 
@@ -69,6 +70,8 @@ class Product:
     parent: tuple[int | None, ...]
 
     def graph(self) -> nx.DiGraph:
+        import networkx as nx  # on use: networkx is slow to import
+
         g = nx.DiGraph()
         g.add_nodes_from(range(len(self.nodes)))
         g.add_edges_from((a, b) for a, out in enumerate(self.edges) for b, _ in out)
@@ -117,6 +120,8 @@ def _accepting(product: Product, component: list[int], conditions: list[NUntil])
 def find_lasso(product: Product, conditions: list[NUntil]) -> tuple[list[int], int] | None:
     """A lasso of product nodes through the first accepting component (in node order), with the index its
     loop starts at; None when no component accepts (the property holds)."""
+    import networkx as nx  # on use: networkx is slow to import
+
     components = sorted((sorted(c) for c in nx.strongly_connected_components(product.graph())), key=min)
     for component in components:
         witnesses = _accepting(product, component, conditions)
@@ -127,6 +132,8 @@ def find_lasso(product: Product, conditions: list[NUntil]) -> tuple[list[int], i
 
 def _lasso(product: Product, component: list[int], witnesses: list[tuple[int, int]]) -> tuple[list[int], int]:
     """A shortest prefix to the component's first node, then a cycle inside it through every witness."""
+    import networkx as nx  # on use: networkx is slow to import
+
     members = set(component)
     inner = nx.DiGraph()
     inner.add_nodes_from(component)
