@@ -93,6 +93,8 @@ def analyse(problem: TraceProblem) -> Analysis:
     """Reachability (delete relaxation), value domains, prechecks and the structural bound."""
     p = problem
     reach = set(p.relaxed_applicable)  # the delete relaxation, shared with A*
+    if p.penalties.new_action >= p.penalties.empty_waypoint:
+        reach &= p.relevant  # an irrelevant action is never in an optimum (it cannot even spare a penalty)
     reachable = tuple(sorted(reach))
     cands = p.candidates
     moves = {cands[i].action.args[0]: i for i in reachable if cands[i].is_move}
