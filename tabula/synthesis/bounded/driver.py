@@ -133,7 +133,9 @@ class Driver:
         if self.exact_bound:
             self.lower = max(0, Bounds(tables).evaluate(Space(tables).root())[0])
         budget = max(BEAM_SHARE * self.time_limit, min(BEAM_FLOOR, 0.5 * self.time_limit))
-        found = first_answer(tables, self.started + budget, lower=self.lower)
+        found = first_answer(tables, self.started + budget, width=1, lower=self.lower)  # greedy first: cheap
+        if found is None or found[0] > self.lower:
+            found = _better(found, first_answer(tables, self.started + budget, lower=self.lower))
         if found is None:
             return None
         cost, built = found
@@ -260,6 +262,13 @@ class Driver:
         if best is None:
             return Answer(status, reason=reason, nodes=self.calls, length_bound=N, lower_bound=self.lower)
         return Answer(status, best.trace, reason, self.calls, N, encoded_cost=best.cost, lower_bound=self.lower)
+
+
+def _better(a, b):
+    """The cheaper of two first answers ``(cost, built)`` (either may be None)."""
+    if a is None or (b is not None and b[0] < a[0]):
+        return b
+    return a
 
 
 def _cheaper(a: Solution | None, b: Solution | None) -> Solution | None:
