@@ -78,8 +78,12 @@ def run(args: argparse.Namespace) -> int:
         _warn(feedback(session))
     failed = session.failed
     if failed is not None:
-        print(f"tabula synthesize: recording {failed.index} has no admissible trace: "
-              f"{failed.result.reason}", file=sys.stderr)
+        if failed.result.status.value == "timeout":
+            print(f"tabula synthesize: recording {failed.index}: time limit of {args.time_limit:g} s reached before "
+                  "any trace was found (give more with --time-limit)", file=sys.stderr)
+        else:
+            print(f"tabula synthesize: recording {failed.index} has no admissible trace: "
+                  f"{failed.result.reason}", file=sys.stderr)
         return 1
     from tabula.commands.output import emit
 
