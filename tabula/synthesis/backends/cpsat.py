@@ -81,6 +81,7 @@ class CpSatRun:
     """One CP-SAT model of one problem at one bound (a :class:`~tabula.synthesis.bounded.driver.SolverRun`)."""
 
     lex_by_search = False  # one optimisation over lexicographic weights proves the order directly
+    caps_cost = True  # with the hint and the lower bound, the incumbent's cost as a cap: measured fastest
 
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
                  workers: int, seed: int, deadline: float | None = None) -> None:

@@ -58,6 +58,7 @@ class Z3Run:
     :class:`~tabula.synthesis.bounded.driver.SolverRun`)."""
 
     lex_by_search = True  # an incremental solver answers "anything smaller?" faster than Optimize
+    caps_cost = False  # a cost cap slows MaxRes down many times over (measured): the hint alone helps
 
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
                  seed: int, engine: str, deadline: float | None = None) -> None:

@@ -71,6 +71,10 @@ class SolverRun(Protocol):
     objective_bound: int | None
     """After :meth:`minimize`: a proven lower bound on the objective, if the solver gives one."""
 
+    caps_cost: bool
+    """Whether an incumbent's cost is added as an upper bound (it speeds CP-SAT up many times over
+    and slows Z3's MaxSAT engine down as much, measured on the ladder)."""
+
 
 SolverFactory = Callable[..., SolverRun]
 """``(problem, analysis, N, relaxed, deadline=None)`` -> a solver holding that encoding (building it
@@ -160,7 +164,8 @@ class Driver:
             built = (N, time.perf_counter() - started)
             enc = run.encoding
             if incumbent is not None:  # an admissible trace: the optimum is no dearer
-                enc.formula.linear(enc.cost_terms, None, incumbent.cost)
+                if run.caps_cost:
+                    enc.formula.linear(enc.cost_terms, None, incumbent.cost)
                 if len(incumbent.prefix) <= N:
                     run.hint(incumbent.literals(enc))
             if self.lower > 0:
