@@ -163,7 +163,8 @@ def guesses(outcome: Outcome, time_limit: float = 10.0, node_limit: int = GUESS_
                 other = _solve(pinned_problem, time_limit, node_limit)
                 if other.status is Status.optimal and other.cost is not None and other.cost.total == cost:
                     equal.append(candidate)
-                elif other.status is Status.timeout and (other.cost is None or other.cost.total <= cost):
+                elif (other.status in (Status.timeout, Status.feasible)
+                      and (other.cost is None or other.cost.total <= cost)):
                     undecided.append(candidate)
             if equal:
                 names = [chosen, *equal]
