@@ -16,7 +16,7 @@ from typing import Sequence
 from tabula import __version__
 from tabula.errors import TabulaError
 
-COMMANDS = ("validate", "parse", "synthesize", "bench", "export-encoding", "verify", "simulate", "render")
+COMMANDS = ("validate", "parse", "synthesize", "bench", "export-encoding", "verify", "simulate", "render", "serve")
 """Subcommands, in the order ``tabula --help`` lists them; each is a module of tabula.commands."""
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 from importlib import resources
 from pathlib import Path
-from typing import Any, Callable, TypeVar
+from typing import Any, Callable, Mapping, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
@@ -31,6 +31,7 @@ __all__ = [
     "load_domain",
     "load_case",
     "parse_case",
+    "parse_domain",
     "read_json",
 ]
 
@@ -139,6 +140,19 @@ def load_domain(name: str, base_dir: Path | None = None) -> Domain:
     return _domain_from_data(parse_json_text(resource.read_text(encoding="utf-8"), name, "domain"), name)
 
 
+def parse_domain(data: Any, source: str = "domain") -> Domain:
+    """A domain from parsed JSON (an uploaded domain file). The caller checks ``extends``: a path in it
+    would be read relative to the working directory."""
+    return _domain_from_data(data, source)
+
+
+def _resolve_domain(name: str, base_dir: Path | None, domains: Mapping[str, Domain] | None) -> Domain:
+    """``domains[name]`` when the caller supplied that domain (an upload), else :func:`load_domain`."""
+    if domains is not None and name in domains:
+        return domains[name]
+    return load_domain(name, base_dir)
+
+
 def _domain_from_data(data: Any, source: str, base_dir: Path | None = None) -> Domain:
     if not isinstance(data, dict):
         raise DomainError("domain", source, "a domain file must hold a JSON object")
@@ -164,16 +178,18 @@ def load_case(path: str | Path) -> Case:
     return parse_case(data, name=p.stem, base_dir=p.parent)
 
 
-def parse_case(data: Any, name: str = "case", base_dir: Path | None = None) -> Case:
-    """Build a :class:`Case` from parsed JSON in either format."""
+def parse_case(data: Any, name: str = "case", base_dir: Path | None = None,
+               domains: Mapping[str, Domain] | None = None) -> Case:
+    """Build a :class:`Case` from parsed JSON in either format; ``domains`` supplies domains by name
+    (uploaded files) ahead of the shipped ones and the files ``base_dir`` holds."""
     if not isinstance(data, dict):
         raise CaseFormatError("case", type(data).__name__, "a case must be a JSON object")
     if data.get("format") == NATIVE_FORMAT:
-        return _native_case(data, name, base_dir)
+        return _native_case(data, name, base_dir, domains)
     if "format" in data:
         raise CaseFormatError("format", data["format"], f"unknown case format; expected {NATIVE_FORMAT!r}")
     if "nl" in data or "trajectories" in data:
-        return _legacy_case(data, name, base_dir)
+        return _legacy_case(data, name, base_dir, domains)
     raise CaseFormatError(
         "case", sorted(data)[:6], f"neither a {NATIVE_FORMAT} case nor an original-suite case (nl, trajectories)"
     )
@@ -194,7 +210,8 @@ def _json_kind(python: str) -> str:
     return {"dict": "an object", "list": "a list", "str": "a string", "int": "an integer"}.get(python, python)
 
 
-def _legacy_case(data: dict, name: str, base_dir: Path | None = None) -> Case:
+def _legacy_case(data: dict, name: str, base_dir: Path | None = None,
+                 domains: Mapping[str, Domain] | None = None) -> Case:
     _check_duplicates({k: v for k, v in data.items() if k != "world"}, "")
     world_data = _require(data, "world", dict)
     if isinstance(world_data, _Object) and world_data.duplicates:
@@ -233,7 +250,7 @@ def _legacy_case(data: dict, name: str, base_dir: Path | None = None) -> Case:
             raise CaseFormatError(f"penalties.{key}", value, f"unknown penalty; known: {', '.join(LEGACY_PENALTIES)}")
         penalties[LEGACY_PENALTIES[key]] = _penalty(value, f"penalties.{key}")
     domain_name = _require(data, "domain_name", str)
-    domain = load_domain(domain_name, base_dir) if domain_name else load_domain("home")
+    domain = _resolve_domain(domain_name, base_dir, domains) if domain_name else load_domain("home")
     return _build(
         Case, "", InputError, name=name, domain=domain, world=world, recordings=tuple(recordings),
         penalties=Penalties(**penalties),
@@ -294,11 +311,11 @@ def _legacy_sketch(sketch: Any, where: str) -> RegionSketch:
     return RegionSketch(points=tuple(points))
 
 
-def _native_case(data: dict, name: str, base_dir: Path | None) -> Case:
+def _native_case(data: dict, name: str, base_dir: Path | None, domains: Mapping[str, Domain] | None = None) -> Case:
     _check_duplicates(data, "")
     _no_unknown_fields(data, {"$schema", "format", "name", "description", "domain", "world", "recordings",
                               "penalties", "map"}, "")
-    domain = load_domain(_require(data, "domain", str), base_dir)
+    domain = _resolve_domain(_require(data, "domain", str), base_dir, domains)
     world_data = _require(data, "world", dict)
     regions_data = _require(world_data, "regions", list, "world")
     _no_unknown_fields(world_data, {"regions"}, "world")
