@@ -62,6 +62,7 @@ class Studio:
         self.store = store
         self.pool = SessionPool(store)
         self.initial = initial
+        api.warm_up()
         self.solvers = anyio.CapacityLimiter(SOLVERS)
         self.helpers = anyio.CapacityLimiter(HELPERS)
 

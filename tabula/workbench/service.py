@@ -26,7 +26,7 @@ from tabula.workbench.pool import SessionPool
 from tabula.workbench.store import MapInfo, Store, example_names
 from tabula.workbench.store import example_data as _example_data
 
-__all__ = ["domain_list", "upload_domain", "upload_map", "example_list", "example_data", "parse", "synthesize",
+__all__ = ["warm_up", "domain_list", "upload_domain", "upload_map", "example_list", "example_data", "parse", "synthesize",
            "verify", "simulate", "render", "export", "MAX_UTTERANCE", "MAX_PROPERTIES"]
 
 MAX_UTTERANCE = 2000
@@ -50,6 +50,16 @@ class Settings(Protocol):
     time_limit: float
     session: str | None
     feedback: bool
+
+
+def warm_up() -> None:
+    """Load the language front end (nltk, WordNet) and the verifier once, before worker threads run:
+    nltk's modules are not safe to import from two threads at once."""
+    from tabula.language import parse_utterance
+    from tabula.model.load import load_domain
+    from tabula.verify import structure  # noqa: F401  (imported on first use by the feedback)
+
+    parse_utterance("go to the kitchen", load_domain("home"))
 
 
 def _object(data: Any, field: str, known: set[str]) -> dict:

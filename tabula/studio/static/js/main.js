@@ -60,8 +60,8 @@ class App {
     $("add-recording").addEventListener("click", () => this.addRecording());
     $("synthesize").addEventListener("click", () => this.synthesize());
     $("verify").addEventListener("click", () => this.verify());
-    $("sim-step").addEventListener("click", () => { this.sim.steps += 1; this.simulate(); });
-    $("sim-run").addEventListener("click", () => { this.sim.steps += 20; this.simulate(); });
+    $("sim-step").addEventListener("click", () => { this.sim.steps = this.shownSteps() + 1; this.simulate(); });
+    $("sim-run").addEventListener("click", () => { this.sim.steps = this.shownSteps() + 20; this.simulate(); });
     $("sim-reset").addEventListener("click", () => { this.sim = {events: [], steps: 0}; this.simulate(); });
     $("draw-pictures").addEventListener("click", () => this.drawPictures());
     $("case-new").addEventListener("click", () => this.loadCase(null));
@@ -122,6 +122,10 @@ class App {
   }
 
   // ------------------------------------------------------------ state the canvas asks for
+
+  caseJSON() {
+    return toCaseJSON(this.case);
+  }
 
   mapInfo() {
     return this.case.map ? this.maps.find(m => m.image === this.case.map.image) || null : null;
@@ -314,6 +318,7 @@ class App {
       const answer = await post("/api/synthesize", toCaseJSON(this.case), this.query());
       if (seq !== this.seq.synthesize) return;
       this.answer = answer;
+      document.body.dataset.answered = String(seq);
       this.synthesized = true;
       renderProgram(this, answer);
       const steps = answer.steps.flatMap(part => part.steps.map(s => ({location: s.location,
@@ -325,9 +330,10 @@ class App {
       if (!auto && this.tab !== "pictures") this.showTab("program");
       if (this.tab === "pictures") this.drawPictures();
       this.sim = {events: [], steps: 0};
+      this.run = null;
       if (!answer.failed) this.simulate(false);
     } catch (err) {
-      if (seq === this.seq.synthesize) this.error(err);
+      if (seq === this.seq.synthesize) { this.error(err); document.body.dataset.answered = String(seq); }
     }
   }
 
@@ -371,6 +377,7 @@ class App {
       const run = await post("/api/simulate", {case: toCaseJSON(this.case), events: this.sim.events, steps: this.sim.steps},
                              this.query());
       if (seq !== this.seq.sim) return;
+      this.run = run;
       renderSimulation(this, run);
       if (show) this.showTrace(run.steps.filter(s => s.kind !== "act").map(s => s.location));
     } catch (err) {
@@ -378,9 +385,18 @@ class App {
     }
   }
 
+  // Steps shown after the start (the step limit that shows the current run).
+  shownSteps() {
+    return this.run ? this.run.steps.length - 1 : 0;
+  }
+
+  // The event happens at the current choice: a trailing "nothing happens" that made the robot wait is replaced.
   simulateEvent(token) {
+    if (this.run && this.run.end === "waiting") {
+      while (this.sim.events.length && this.sim.events[this.sim.events.length - 1] === "-") this.sim.events.pop();
+    }
     this.sim.events.push(token);
-    this.sim.steps += 1;
+    this.sim.steps = this.shownSteps() + 1;
     this.simulate();
   }
 

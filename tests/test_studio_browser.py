@@ -1,0 +1,177 @@
+"""The studio page in headless Chromium (Debian's /usr/bin/chromium through Playwright): drawing, typing,
+synthesizing, and the same programs as the CLI for the four examples.
+
+These tests are part of the default run. Without Chromium they fail (bootstrap.sh installs it): they
+never skip. Screenshots of each example are written to build/studio-screenshots/ as test artefacts.
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from conftest import EXAMPLES, REPO
+from regen_studio import GROCERIES_UTTERANCE, StudioPage, chromium, live_studio
+
+ARTEFACTS = REPO / "build" / "studio-screenshots"
+EXAMPLE_PATHS = {p.stem: p for p in EXAMPLES}
+
+
+@pytest.fixture(scope="module")
+def studio_url():
+    with live_studio() as base:
+        yield base
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory):
+    try:
+        with chromium(tmp_path_factory.mktemp("chromium-profile")) as context:
+            yield context
+    except (RuntimeError, ImportError) as exc:
+        pytest.fail(f"the studio's browser tests need Chromium and Playwright: {exc}")
+
+
+@pytest.fixture
+def studio(browser, studio_url):
+    page = StudioPage(browser, studio_url)
+    yield page
+    assert page.problems == []
+    page.page.close()
+
+
+@pytest.fixture
+def write_case_with_maps(write_case, tmp_path):
+    """write_case, with the bundled maps beside the file (as examples/ has them)."""
+    (tmp_path / "maps").symlink_to(REPO / "examples" / "maps")
+    return write_case
+
+
+def cli_program(run_cli, path) -> dict:
+    result = run_cli("synthesize", path, "--format", "json")
+    assert result.code == 0
+    return json.loads("\n".join(result.out))
+
+
+def cli_steps(run_cli, path) -> list[str]:
+    lines = run_cli("synthesize", path, "--no-feedback").out
+    return [line.strip() for line in lines if line[:4].strip().rstrip(".").isdigit()]
+
+
+def test_the_page_loads_blank_and_fetches_only_from_the_studio(studio):
+    assert studio.page.title() == "Tabula studio"
+    assert studio.page.locator("#map-select").input_value() == ""
+    assert studio.page.locator("#canvas line.gridline").count() > 10  # the blank grid
+    assert [o for o in studio.page.locator("#example-select option").all_inner_texts()][1:] == sorted(EXAMPLE_PATHS)
+
+
+def test_two_regions_a_polyline_and_an_utterance_give_the_clis_program(studio, run_cli, write_case):
+    studio.draw_region("home base", (1, 1), (3, 3))
+    studio.draw_region("kitchen", (6, 1), (10, 4), "cabinets")
+    studio.add_recording("Say hello.", [(2, 2), (4, 2.5), (8, 2.5)])
+    assert studio.synthesize() == "program: 1 steps"
+    assert studio.steps() == ['1. at kitchen: say("hello")']
+    case = studio.case()
+    assert case["world"]["regions"] == [
+        {"name": "home base", "polygon": [[1, 1], [3, 1], [3, 3], [1, 3]]},
+        {"name": "kitchen", "polygon": [[6, 1], [10, 1], [10, 4], [6, 4]], "objects": ["cabinets"]}]
+    path = write_case(case)
+    assert studio.answer()["program"] == cli_program(run_cli, path)
+    assert studio.steps() == cli_steps(run_cli, path)
+
+
+def test_the_groceries_example_built_from_a_blank_grid(studio, run_cli):
+    studio.build_groceries()
+    assert studio.page.locator("#parse .clause.event").inner_text().startswith("event clause: “When I arrive”")
+    assert "?place" in studio.page.locator("#parse .clause.command").inner_text()  # the hole
+    assert studio.synthesize() == "program: 2 steps"
+    assert studio.answer()["program"] == cli_program(run_cli, EXAMPLE_PATHS["groceries"])
+    assert studio.steps() == ["1. at groceries: grab(groceries)", "2. at cabinets: put(groceries, cabinets)"]
+    assert studio.page.locator("#program .entry").inner_text() == "on approach: go to groceries"
+    assert studio.case()["recordings"][0]["utterance"] == GROCERIES_UTTERANCE
+    ARTEFACTS.mkdir(parents=True, exist_ok=True)
+    studio.page.screenshot(path=str(ARTEFACTS / "blank-groceries.png"))
+
+
+@pytest.mark.parametrize("name", sorted(EXAMPLE_PATHS))
+def test_each_example_gives_the_clis_program(studio, run_cli, name):
+    studio.open_example(name)
+    assert studio.synthesize().startswith("program: ")
+    assert studio.steps() == cli_steps(run_cli, EXAMPLE_PATHS[name])
+    assert studio.answer()["program"] == cli_program(run_cli, EXAMPLE_PATHS[name])
+    assert studio.page.locator("#canvas circle.step-dot").count() == len(studio.steps())
+    ARTEFACTS.mkdir(parents=True, exist_ok=True)
+    studio.page.screenshot(path=str(ARTEFACTS / f"{name}.png"))
+
+
+def edit_and_wait(studio, selector: str) -> None:
+    """Click an edit button and wait for the re-synthesis it starts (the page updates as one edits)."""
+    before = int(studio.page.evaluate("() => window.tabulaStudio.seq.synthesize"))
+    studio.page.click(selector)
+    studio.page.wait_for_selector(f"body[data-answered='{before + 1}']", state="attached")
+    studio.idle()
+
+
+def test_editing_recordings_updates_the_program(studio, run_cli, write_case_with_maps):
+    write_case = write_case_with_maps
+    studio.open_example("spill")
+    studio.synthesize()
+    assert studio.page.locator("#program .part").count() == 3
+    studio.page.click("[data-tab=recordings]")
+    edit_and_wait(studio, '.recording-item[data-index="2"] .rec-remove')
+    assert studio.page.locator("#program .part").count() == 2
+    assert len(studio.case()["recordings"]) == 2
+    assert studio.answer()["program"] == cli_program(run_cli, write_case(studio.case(), "removed.json"))
+    edit_and_wait(studio, '.recording-item[data-index="1"] .rec-up')
+    assert studio.case()["recordings"][0]["utterance"].startswith("When someone approaches")
+    reordered = run_cli("synthesize", write_case(studio.case(), "reordered.json"))
+    assert reordered.code == 2  # the drive now hangs from a branch's start: the CLI's one-line error, on the page too
+    assert studio.page.inner_text("#status") == reordered.err[-1].removeprefix("tabula synthesize: ")
+    edit_and_wait(studio, '.recording-item[data-index="0"] .rec-down')
+    assert studio.answer()["program"] == cli_program(run_cli, write_case(studio.case(), "back.json"))
+
+
+def test_verify_shows_the_counterexample_and_simulates_it(studio):
+    studio.open_example("groceries")
+    studio.synthesize()
+    studio.page.click("[data-tab=verify]")
+    studio.page.fill("#properties", "always (put -> carrying)\neventually at(kitchen)")
+    studio.page.click("#verify")
+    studio.page.wait_for_selector(".cx-show")
+    assert studio.page.locator(".properties .verdict").all_inner_texts() == ["holds", "FAILS"]
+    assert studio.page.inner_text(".cx-events") == "events: -"
+    studio.page.click(".cx-simulate")
+    studio.page.wait_for_selector(".sim-end")
+    assert studio.page.inner_text(".sim-end") == "end: waiting at home base for approach"
+    studio.page.click(".sim-event[data-token=approach]")
+    studio.page.wait_for_selector("#sim-result td:text-is('moveTo(groceries)')")
+    assert studio.page.locator("#canvas circle.robot").count() == 1
+
+
+def test_errors_show_as_the_clis_one_line_messages(studio):
+    studio.draw_region("a", (1, 1), (5, 5))
+    studio.draw_region("b", (3, 3), (7, 7))
+    studio.add_recording("", [(2, 2), (6, 6)])
+    status = studio.synthesize()
+    assert status.startswith("error: world.regions[1].polygon: ") and "overlaps region 'a'" in status
+
+
+def test_save_gives_the_file_the_cli_reads(studio, run_cli, tmp_path):
+    studio.open_example("hospital")
+    with studio.page.expect_download() as download:
+        studio.page.click("#case-save")
+    saved = tmp_path / "hospital.json"
+    download.value.save_as(saved)
+    assert json.loads(saved.read_text())["recordings"] == json.loads(EXAMPLE_PATHS["hospital"].read_text())["recordings"]
+    (tmp_path / "maps").symlink_to(REPO / "examples" / "maps")
+    assert run_cli("validate", saved).code == 0
+    assert cli_program(run_cli, saved) == cli_program(run_cli, EXAMPLE_PATHS["hospital"])
+
+
+def test_a_ros_map_can_be_uploaded(studio):
+    maps = REPO / "examples" / "maps"
+    studio.page.set_input_files("#map-upload", [str(maps / "store.yaml"), str(maps / "store.pgm")])
+    studio.page.wait_for_selector("#status:has-text('map store.pgm: 608×384 pixels at 0.05 m')")
+    assert studio.page.locator("#map-select").input_value() == "store.pgm"
+    assert studio.page.locator("#canvas image").count() == 1
