@@ -4,7 +4,7 @@ The order (README.md, "Layout"); an import counts wherever it is written (module
 function, under ``if TYPE_CHECKING``), in either form (``import x``, ``from x import y``, relative):
 
     base (errors, files, tabula/__init__) < model < language = sketch < synthesis < program
-    < picture = verify < session (session, feedback, bench, audit) < commands < cli = studio
+    < picture = verify < session (session, feedback, bench, audit, workbench) < commands < cli = studio
 
 Modules on one rank with different names (language and sketch, picture and verify, cli and studio)
 are siblings and may not import each other. A module that is not in the table fails the test: a new
@@ -30,7 +30,7 @@ LAYERS: tuple[tuple[str, int, tuple[str, ...]], ...] = (
     ("program", 4, ("tabula.program",)),
     ("picture", 5, ("tabula.picture",)),
     ("verify", 5, ("tabula.verify",)),
-    ("session", 6, ("tabula.session", "tabula.feedback", "tabula.bench", "tabula.audit")),
+    ("session", 6, ("tabula.session", "tabula.feedback", "tabula.bench", "tabula.audit", "tabula.workbench")),
     ("commands", 7, ("tabula.commands",)),
     ("cli", 8, ("tabula.cli",)),
     ("studio", 8, ("tabula.studio",)),

@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parent.parent
 def test_every_subpackage_is_listed_in_pyproject():
     listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
     found = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "tabula").rglob("__init__.py")}
-    assert found | {"tabula.domains"} == listed
+    assert found | {"tabula.domains", "tabula.examples"} == listed
 
 
 def test_wheel_holds_domains_and_language_data(tmp_path):
@@ -22,4 +22,6 @@ def test_wheel_holds_domains_and_language_data(tmp_path):
     (wheel,) = tmp_path.glob("tabula-*.whl")
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {"tabula/domains/home.json", "tabula/domains/office.json", "tabula/language/data/lexnames",
-            "tabula/commands/synthesize.py"} <= names
+            "tabula/commands/synthesize.py", "tabula/examples/groceries.json", "tabula/examples/maps/store.pgm",
+            "tabula/examples/maps/store.yaml", "tabula/studio/static/index.html", "tabula/studio/static/js/main.js",
+            "tabula/studio/static/studio.css"} <= names

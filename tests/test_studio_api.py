@@ -451,10 +451,20 @@ def test_a_loopback_studio_refuses_other_host_names():
 
 @pytest.fixture
 def served(monkeypatch):
+    """``tabula serve`` with uvicorn replaced: the calls it got, and the app its factory builds."""
     import uvicorn
 
+    from tabula.studio import from_environment
+
+    for name in ("TABULA_STUDIO_CASE", "TABULA_STUDIO_HOSTS"):
+        monkeypatch.setenv(name, "")  # restored after the test: tabula serve sets them
     calls = []
-    monkeypatch.setattr(uvicorn, "run", lambda app, **kw: calls.append((app, kw)))
+
+    def run(app, **options):
+        assert app == "tabula.studio.app:from_environment" and options["factory"] is True
+        calls.append((from_environment(), options))
+
+    monkeypatch.setattr(uvicorn, "run", run)
     return calls
 
 
@@ -462,11 +472,16 @@ def test_serve_listens_on_loopback_by_default(run_cli, served):
     result = run_cli("serve")
     assert result.code == 0 and served[0][1]["host"] == "127.0.0.1" and served[0][1]["port"] == 8765
     assert result.err == ["tabula serve: the studio is at http://127.0.0.1:8765/ (Ctrl-C stops it)"]
+    with TestClient(served[0][0], base_url="http://studio.lan") as c:
+        assert c.get("/api").status_code == 400  # a loopback studio answers loopback names only
+    with TestClient(served[0][0], base_url="http://localhost:8765") as c:
+        assert c.get("/api").status_code == 200
 
 
 def test_serve_warns_when_bound_elsewhere(run_cli, served):
     result = run_cli("serve", "--host", "0.0.0.0", "--port", "9000")
     assert result.err[0].startswith("tabula serve: warning: listening on 0.0.0.0, not only on this machine")
+    assert served[0][1]["host"] == "0.0.0.0" and served[0][1]["port"] == 9000
     with TestClient(served[0][0], base_url="http://studio.lan") as c:
         assert c.get("/api").status_code == 200
 
@@ -482,4 +497,7 @@ def test_serve_opens_a_case_with_its_map(run_cli, served):
 def test_serve_refuses_bad_input(run_cli, served, tmp_path):
     assert run_cli("serve", "--port", "0").err == ["tabula serve: error: --port: must be a port number from 1 to "
                                                   "65535 (got 0)"]
-    assert run_cli("serve", tmp_path / "absent.json").code == 2 and served == []
+    assert run_cli("serve", tmp_path / "absent.json").code == 2
+    legacy = run_cli("serve", next(p for p in REFERENCE_CASES if p.stem.startswith("T1_")))
+    assert legacy.code == 2 and "the studio opens tabula-case/1 cases (the API reads both formats)" in legacy.err[0]
+    assert served == []

@@ -70,7 +70,7 @@ def test_two_regions_a_polyline_and_an_utterance_give_the_clis_program(studio, r
     studio.draw_region("home base", (1, 1), (3, 3))
     studio.draw_region("kitchen", (6, 1), (10, 4), "cabinets")
     studio.add_recording("Say hello.", [(2, 2), (4, 2.5), (8, 2.5)])
-    assert studio.synthesize() == "program: 1 steps"
+    assert studio.synthesize() == "program: 1 step"
     assert studio.steps() == ['1. at kitchen: say("hello")']
     case = studio.case()
     assert case["world"]["regions"] == [

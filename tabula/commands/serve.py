@@ -9,8 +9,14 @@ from __future__ import annotations
 
 import argparse
 import ipaddress
+import os
 import sys
 from pathlib import Path
+
+APP = "tabula.studio.app:from_environment"
+"""The studio's app factory, handed to uvicorn by name as to any ASGI server: the command line (this layer)
+does not import the studio beside it. The case and the host names travel in the environment."""
+CASE_VARIABLE, HOSTS_VARIABLE = "TABULA_STUDIO_CASE", "TABULA_STUDIO_HOSTS"  # read by from_environment
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -29,44 +35,26 @@ def is_loopback(host: str) -> bool:
         return False
 
 
-def initial_case(path: Path, store) -> dict:
-    """The case file's JSON for the page; its map and domain file are registered in the store by the names it uses."""
-    from tabula.files import CASE_FILE_LIMIT, read_text
-    from tabula.model.load import load_case, parse_json_text
-    from tabula.sketch.maps import map_from_ref
-
-    case = load_case(path)  # checks it as `tabula validate` does
-    data = parse_json_text(read_text(path, "case", limit=CASE_FILE_LIMIT), str(path), "case")
-    if not isinstance(data, dict) or data.get("format") != "tabula-case/1":
-        from tabula.errors import CaseFormatError
-
-        raise CaseFormatError("case", str(path), "the studio opens tabula-case/1 cases (the API reads both formats)")
-    if case.map is not None:
-        store.put_map(data["map"]["image"], map_from_ref(case.map))
-    if data["domain"].endswith(".json"):
-        store.add_domain_model(data["domain"], case.domain)
-    return data
-
-
 def run(args: argparse.Namespace) -> int:
     import uvicorn
 
     from tabula.errors import InputError
-    from tabula.studio import LOOPBACK_HOSTS, create_app
     from tabula.workbench import Store
+    from tabula.workbench.cases import open_case_file
 
     if not 0 < args.port < 65536:
         raise InputError("--port", args.port, "must be a port number from 1 to 65535")
-    store = Store()
-    initial = initial_case(Path(args.case), store) if args.case else None
+    case = str(Path(args.case).resolve()) if args.case else ""
+    if case:
+        open_case_file(case, Store())  # bad input is one line and exit status 2 now, not a failing server
     local = is_loopback(args.host)
     if not local:
         print(f"tabula serve: warning: listening on {args.host}, not only on this machine: anyone who can reach "
               f"port {args.port} can use the studio, which has no login (use --host 127.0.0.1 to keep it local)",
               file=sys.stderr)
-    hosts = (*LOOPBACK_HOSTS, args.host) if local else None
-    app = create_app(store, initial, allowed_hosts=hosts)
+    os.environ[CASE_VARIABLE] = case
+    os.environ[HOSTS_VARIABLE] = args.host if local else "*"
     shown = f"[{args.host}]" if ":" in args.host else args.host
     print(f"tabula serve: the studio is at http://{shown}:{args.port}/ (Ctrl-C stops it)", file=sys.stderr)
-    uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
+    uvicorn.run(APP, factory=True, host=args.host, port=args.port, log_level="warning")
     return 0

@@ -8,6 +8,6 @@ elsewhere). The API is documented in docs/studio.md.
 
 from __future__ import annotations
 
-from tabula.studio.app import ENDPOINTS, LOOPBACK_HOSTS, create_app
+from tabula.studio.app import ENDPOINTS, LOOPBACK_HOSTS, create_app, from_environment
 
-__all__ = ["create_app", "ENDPOINTS", "LOOPBACK_HOSTS"]
+__all__ = ["create_app", "from_environment", "ENDPOINTS", "LOOPBACK_HOSTS"]

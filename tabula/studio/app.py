@@ -8,6 +8,7 @@ images, uploads) has its own :data:`HELPERS` threads.
 
 from __future__ import annotations
 
+import os
 from importlib import resources
 from typing import Any, Callable
 
@@ -25,12 +26,16 @@ from tabula.studio.web import BODY_LIMIT, MAP_BODY_LIMIT, error_response, option
 from tabula.workbench import SessionPool, Store
 from tabula.workbench import service as api
 
-__all__ = ["create_app", "Studio", "ENDPOINTS", "SOLVERS", "HELPERS", "LOOPBACK_HOSTS"]
+__all__ = ["create_app", "from_environment", "CASE_VARIABLE", "HOSTS_VARIABLE", "Studio", "ENDPOINTS", "SOLVERS", "HELPERS", "LOOPBACK_HOSTS"]
 
 SOLVERS = 2
 """Worker threads that synthesize, verify and draw at once; further requests wait for one."""
 HELPERS = 4
 """Worker threads for light work (parsing an utterance, map images, uploads)."""
+CASE_VARIABLE = "TABULA_STUDIO_CASE"
+"""Environment variable naming the case file the page opens with (empty or unset: a blank grid)."""
+HOSTS_VARIABLE = "TABULA_STUDIO_HOSTS"
+"""Environment variable: ``*`` to answer any Host header, else host names answered besides the loopback ones."""
 LOOPBACK_HOSTS = ("127.0.0.1", "localhost", "::1", "[::1]", "testserver")
 """Host headers a loopback studio answers (others are refused, against DNS rebinding)."""
 
@@ -198,3 +203,16 @@ def create_app(store: Store | None = None, initial: Any = None,
     app.state.studio = studio
     return app
 
+
+
+def from_environment() -> Starlette:
+    """The studio ``tabula serve`` starts (``uvicorn --factory tabula.studio.app:from_environment`` does the same):
+    the case named by :data:`CASE_VARIABLE`, the host names of :data:`HOSTS_VARIABLE`."""
+    from tabula.workbench.cases import open_case_file
+
+    store = Store()
+    path = os.environ.get(CASE_VARIABLE, "")
+    initial = open_case_file(path, store) if path else None
+    hosts = os.environ.get(HOSTS_VARIABLE, "")
+    allowed = None if hosts == "*" else (*LOOPBACK_HOSTS, *filter(None, hosts.split(",")))
+    return create_app(store, initial, allowed_hosts=allowed)

@@ -8,6 +8,7 @@ uploaded one, and the map image stays the name the case gives (resolved by :meth
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 from tabula.errors import CaseFormatError, InputError
@@ -18,7 +19,7 @@ from tabula.sketch.geometry import polyline_regions, region_polygons
 from tabula.synthesis.registry import BACKENDS
 from tabula.workbench.store import Store
 
-__all__ = ["read_case", "read_world", "session_for", "check_options", "MAX_TIME_LIMIT"]
+__all__ = ["read_case", "read_world", "session_for", "check_options", "open_case_file", "MAX_TIME_LIMIT"]
 
 MAX_TIME_LIMIT = 120.0
 """Largest time limit per solve a client may ask for (seconds)."""
@@ -72,3 +73,21 @@ def session_for(case: Case, store: Store, backend: str = "astar", time_limit: fl
                 polyline_regions(rec.sketch.points, case.world, field=f"recordings[{i}].sketch", bounds=occupancy)
         session.bounds = occupancy
     return session
+
+
+def open_case_file(path: str | Path, store: Store) -> dict:
+    """A ``tabula-case/1`` file's JSON for the page, checked as ``tabula validate`` checks it; its map and its
+    domain file are registered in ``store`` under the names the file uses (so the page can send it back)."""
+    from tabula.files import CASE_FILE_LIMIT, read_text
+    from tabula.model.load import load_case, parse_json_text
+    from tabula.sketch.maps import map_from_ref
+
+    case = load_case(path)
+    data = parse_json_text(read_text(path, "case", limit=CASE_FILE_LIMIT), str(path), "case")
+    if data.get("format") != NATIVE_FORMAT:
+        raise CaseFormatError("case", str(path), f"the studio opens {NATIVE_FORMAT} cases (the API reads both formats)")
+    if case.map is not None:
+        store.put_map(data["map"]["image"], map_from_ref(case.map))
+    if data["domain"].endswith(".json"):
+        store.add_domain_model(data["domain"], case.domain)
+    return data

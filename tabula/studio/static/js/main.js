@@ -12,6 +12,8 @@ function debounce(fn, ms) {
   return (...args) => { clearTimeout(timer); timer = setTimeout(() => fn(...args), ms); };
 }
 
+const count = (n, word) => `${n} ${word}${n === 1 ? "" : "s"}`;
+
 function download(data, name, type) {
   const blob = data instanceof Blob ? data : new Blob([data], {type});
   const a = h("a", {href: URL.createObjectURL(blob), download: name});
@@ -326,7 +328,7 @@ class App {
       this.view.overlay = {kind: "steps", steps};
       this.view.render();
       if (answer.failed) this.status(answer.failed.message, "error");
-      else this.status(`program: ${steps.length} steps` + (answer.warnings.length ? `, ${answer.warnings.length} warnings` : ""), "ok");
+      else this.status(`program: ${count(steps.length, "step")}` + (answer.warnings.length ? `, ${count(answer.warnings.length, "warning")}` : ""), "ok");
       if (!auto && this.tab !== "pictures") this.showTab("program");
       if (this.tab === "pictures") this.drawPictures();
       this.sim = {events: [], steps: 0};
