@@ -23,5 +23,5 @@ def test_wheel_holds_domains_and_language_data(tmp_path):
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {"tabula/domains/home.json", "tabula/domains/office.json", "tabula/language/data/lexnames",
             "tabula/commands/synthesize.py", "tabula/examples/groceries.json", "tabula/examples/maps/store.pgm",
-            "tabula/examples/maps/store.yaml", "tabula/studio/static/index.html", "tabula/studio/static/js/main.js",
+            "tabula/examples/maps/store.yaml", "tabula/studio/static/index.html", "tabula/studio/static/js/main.js", "tabula/studio/static/js/files.js",
             "tabula/studio/static/studio.css"} <= names

@@ -71,7 +71,7 @@ def test_page_and_static_files_are_served_with_a_strict_policy(client):
 
 def test_page_fetches_nothing_from_elsewhere(client):
     sources = [client.get("/").text] + [client.get(f"/static/js/{n}.js").text
-                                        for n in ("main", "api", "model", "canvas", "panels")]
+                                        for n in ("main", "api", "model", "canvas", "panels", "files")]
     for text in sources:
         assert "http://" not in text.replace('http://www.w3.org/2000/svg', '') and "https://" not in text
 

@@ -1,6 +1,6 @@
 """Regenerate the files the repository keeps derived from the code, or check that they are current.
 
-    python tools/regen.py [--check] [TARGET ...]     # TARGET: schemas, encodings, pictures (default: all)
+    python tools/regen.py [--check] [TARGET ...]     # TARGET: schemas, encodings, pictures, studio (default: all)
 
 Each target is a module ``tools/regen_<target>.py`` with ``regenerate(root, check) -> list[Path]``
 returning the files that were stale (with ``--check`` nothing is written). Exit status 1 when
@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-TARGETS = ("schemas", "encodings", "pictures")
+TARGETS = ("schemas", "encodings", "pictures", "studio")
 
 
 def main(argv: list[str] | None = None) -> int:

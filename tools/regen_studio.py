@@ -22,8 +22,9 @@ CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 VIEWPORT = {"width": 1400, "height": 860}
-SHOTS = ("groceries", "tidy", "spill", "hospital", "blank-groceries", "verify")
-"""Screenshots of docs/studio/: one per example after synthesis, groceries built on a blank grid, a counterexample."""
+SHOTS = ("groceries", "tidy", "spill", "hospital", "blank-groceries", "verify", "simulate", "pictures")
+"""Screenshots of docs/studio/: one per example after synthesis, groceries built on a blank grid, a
+counterexample on the map, a simulation stepped with event buttons, the pictures tab."""
 
 GROCERIES_REGIONS = (("home base", (1, 1), (3, 3), ""), ("garage", (5, 1), (9, 5), "car(groceries)"),
                      ("kitchen", (12, 1), (17, 5), "cabinets"))
@@ -160,23 +161,31 @@ class StudioPage:
 
 
 def _shoot(studio: StudioPage, name: str) -> None:
+    """Bring the page to the state screenshot ``name`` shows."""
     if name == "blank-groceries":
         studio.build_groceries()
         studio.synthesize()
         return
-    studio.open_example("groceries" if name == "verify" else name)
+    studio.open_example(name if name in ("groceries", "tidy", "spill", "hospital") else "groceries")
     studio.synthesize()
-    if name == "verify":
-        studio.page.click("[data-tab=verify]")
-        studio.page.fill("#properties", "always (put -> carrying)\neventually at(kitchen)")
-        studio.page.click("#verify")
-        studio.page.wait_for_selector(".cx-show")
-        studio.page.click(".cx-simulate")
+    page = studio.page
+    if name in ("verify", "simulate"):
+        page.click("[data-tab=verify]")
+        page.fill("#properties", "always (put -> carrying)\neventually at(kitchen)")
+        page.click("#verify")
+        page.wait_for_selector(".cx-show")
+        page.click(".cx-show")
+    if name == "simulate":
+        page.click(".cx-simulate")
         studio.idle()
-        studio.page.click(".sim-event[data-token=approach]")
+        page.click(".sim-event[data-token=approach]")
         studio.idle()
-        studio.page.click("#sim-step")
-        studio.idle()
+        for _ in range(3):
+            page.click("#sim-step")
+            studio.idle()
+    if name == "pictures":
+        page.click("[data-tab=pictures]")
+        page.wait_for_function("() => document.getElementById('picture-program').naturalWidth > 0")
 
 
 def screenshots(out_dir: Path) -> list[Path]:

@@ -171,11 +171,18 @@ export function renderSimulation(app, run) {
   const button = token => h("button", {type: "button", class: "sim-event" + (run.choices.includes(token) ? " awaited" : ""),
                                        dataset: {token}, onclick: () => app.simulateEvent(token)}, token === "-" ? "nothing happens" : token);
   events.replaceChildren(h("span", {class: "help"}, "events:"), ...run.events.map(button), button("-"));
-  const rows = run.steps.map(s => h("tr", {class: s.failed_preconditions.length ? "failed" : ""},
-    h("td", {}, String(s.step)), h("td", {}, s.action), h("td", {}, s.event || ""), h("td", {}, s.location),
-    h("td", {}, Object.entries(s.robot).map(([k, v]) => `${k}=${v === "" ? '""' : v}`).join(" "))));
+  const shown = v => (v === "" ? '""' : String(v));
+  const rows = run.steps.map((s, i) => {
+    const before = i ? run.steps[i - 1].robot : {};
+    const changes = Object.entries(s.robot).filter(([k, v]) => !i || before[k] !== v).map(([k, v]) => `${k}=${shown(v)}`);
+    const all = Object.entries(s.robot).map(([k, v]) => `${k}=${shown(v)}`).join(" ");
+    return h("tr", {class: s.failed_preconditions.length ? "failed" : "", title: all},
+      h("td", {}, String(s.step)), h("td", {}, s.action), h("td", {}, s.event || ""), h("td", {}, s.location),
+      h("td", {}, i ? changes.join(" ") : "start: " + changes.join(" "),
+        ...s.failed_preconditions.map(f => h("div", {class: "failed"}, "precondition fails: " + f))));
+  });
   el.replaceChildren(
-    h("table", {}, h("tr", {}, ...["step", "action", "event", "at", "robot state after"].map(t => h("th", {}, t))), ...rows),
+    h("table", {}, h("tr", {}, ...["step", "action", "event", "at", "robot state changes"].map(t => h("th", {}, t))), ...rows),
     h("p", {class: "sim-end"}, "end: " + run.message),
     run.script.length ? h("p", {class: "help"}, "script: " + run.script.join(", ")) : null);
 }
