@@ -175,3 +175,88 @@ def test_a_ros_map_can_be_uploaded(studio):
     studio.page.wait_for_selector("#status:has-text('map store.pgm: 608×384 pixels at 0.05 m')")
     assert studio.page.locator("#map-select").input_value() == "store.pgm"
     assert studio.page.locator("#canvas image").count() == 1
+
+
+def test_a_polygon_can_be_drawn_moved_and_deleted(studio):
+    studio.tool("poly")
+    for corner in [(1, 1), (4, 1), (4, 3), (1, 3)]:
+        studio.page.mouse.click(*studio.screen(*corner))
+    studio.page.locator("#canvas").focus()
+    studio.page.keyboard.press("Enter")
+    assert studio.case()["world"]["regions"][0]["polygon"] == [[1, 1], [4, 1], [4, 3], [1, 3]]
+    studio.tool("select")
+    studio.drag([(2, 2), (4, 2.2)])  # moved by whole snap steps: 2 m right
+    assert studio.case()["world"]["regions"][0]["polygon"] == [[3, 1], [6, 1], [6, 3], [3, 3]]
+    studio.page.locator("#canvas").focus()
+    studio.page.keyboard.press("Delete")
+    assert studio.case()["world"]["regions"] == []
+
+
+def test_a_sketch_by_clicking_regions_and_an_avoid_region(studio, run_cli, write_case):
+    studio.draw_region("home base", (1, 1), (3, 3))
+    studio.draw_region("hallway", (4, 1), (8, 3))
+    studio.draw_region("spill", (5, 1.5), (6, 2.5))
+    studio.page.check('.region-item[data-index="2"] .region-avoid')
+    studio.page.click("[data-tab=recordings]")
+    studio.page.click("#add-recording")
+    studio.tool("regions")
+    for point in [(2, 2), (7.5, 2.5)]:
+        studio.page.mouse.click(*studio.screen(*point))
+    assert studio.page.inner_text(".recording-item .sketch-summary") == "sketch: home base → hallway"
+    assert studio.synthesize() == "program: 1 step"
+    case = studio.case()
+    assert case["world"]["regions"][2]["avoid"] is True and case["recordings"][0]["sketch"] == ["home base", "hallway"]
+    assert studio.answer()["program"] == cli_program(run_cli, write_case(case))
+
+
+def test_new_parse_keys_and_program_marks_show_up(studio):
+    """Whatever the parse and the program JSON add (constraints, unused words, marks) is shown as it comes."""
+    def parse(route):
+        hints = {"clauses": [{"text": "never go to the spill", "kind": "command", "commands": [], "detached": [],
+                              "constraints": [{"kind": "avoid", "places": ["spill"], "property": "always !at(spill)"}],
+                              "unused": [{"word": "printot", "kind": "object", "suggestions": ["printout"]}]}]}
+        route.fulfill(json={"hints": hints})
+
+    def synthesize(route):
+        answer = route.fetch().json()
+        for part in answer["steps"]:
+            for step in part["steps"]:
+                for action in step["actions"]:
+                    action["mark"] = "said"
+        route.fulfill(json=answer)
+
+    studio.page.route("**/api/parse", parse)
+    studio.page.route("**/api/synthesize*", synthesize)
+    studio.open_example("groceries")
+    studio.page.click("[data-tab=recordings]")
+    studio.page.wait_for_selector("#parse dt:text-is('constraints')")
+    assert "places: spill; property: \"always !at(spill)\"" in studio.page.inner_text("#parse")
+    assert "word: \"printot\"" in studio.page.inner_text("#parse")
+    studio.synthesize()
+    assert studio.page.locator("#program .mark.said").count() == 2
+
+
+def test_pictures_and_downloads_are_the_clis(studio, run_cli):
+    studio.open_example("groceries")
+    studio.synthesize()
+    studio.page.click("[data-tab=pictures]")
+    studio.page.wait_for_function("() => document.getElementById('picture-program').naturalWidth > 0"
+                                  " && document.getElementById('picture-map').naturalWidth > 0")
+    studio.page.click("[data-tab=program]")
+    with studio.page.expect_download() as download:
+        studio.page.click("[data-export=dot]")
+    assert download.value.suggested_filename == "groceries-program.dot"
+    dot = open(download.value.path(), encoding="utf-8").read().splitlines()
+    assert dot == run_cli("synthesize", EXAMPLE_PATHS["groceries"], "--format", "dot", "--no-feedback").out
+
+
+def test_a_domain_file_and_a_case_file_can_be_opened(studio, tmp_path):
+    domain = tmp_path / "mine.json"
+    domain.write_text(json.dumps({"name": "mine", "extends": "home"}))
+    studio.page.set_input_files("#domain-upload", str(domain))
+    studio.page.wait_for_selector("#status:has-text('domain mine.json uploaded')")
+    assert studio.page.locator("#domain-select").input_value() == "mine.json"
+    studio.page.set_input_files("#case-open", str(EXAMPLE_PATHS["tidy"]))
+    studio.page.wait_for_selector("#status:has-text('opened tidy')")
+    assert studio.page.locator(".region-item").count() == 5
+    assert studio.page.locator("#map-select").input_value() == "maps/map_small.pgm"
