@@ -501,3 +501,15 @@ def test_serve_refuses_bad_input(run_cli, served, tmp_path):
     legacy = run_cli("serve", next(p for p in REFERENCE_CASES if p.stem.startswith("T1_")))
     assert legacy.code == 2 and "the studio opens tabula-case/1 cases (the API reads both formats)" in legacy.err[0]
     assert served == []
+
+
+def test_the_studio_doc_shows_every_screenshot_and_they_exist():
+    import re
+
+    from conftest import REPO
+    from regen_studio import SHOTS, regenerate
+
+    doc = (REPO / "docs" / "studio.md").read_text(encoding="utf-8")
+    linked = set(re.findall(r"\(studio/(studio-[a-z-]+\.png)\)", doc))
+    assert linked == {f"studio-{name}.png" for name in SHOTS}
+    assert regenerate(REPO, check=True) == []

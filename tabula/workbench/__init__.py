@@ -9,7 +9,8 @@ rest of the library lacks lives here, usable without a browser:
   never through the disk; a :class:`~tabula.session.Session` for it with its geometry checked;
 * :mod:`.pool` — one session per page, brought up to date with a case by editing its recordings, so
   the program is re-synthesized incrementally (docs/semantics.md, "Program assembly");
-* :mod:`.answers` — what synthesis, verification, simulation, pictures and exports give, as JSON.
+* :mod:`.answers` — what synthesis, verification, simulation, pictures and exports give, as JSON;
+* :mod:`.service` — each studio endpoint's work on the JSON a request carries, without HTTP.
 """
 
 from __future__ import annotations
@@ -17,12 +18,12 @@ from __future__ import annotations
 from tabula.workbench.answers import (
     export_program, map_picture, program_parts, simulation_answer, synthesis_answer, verification_answer,
 )
-from tabula.workbench.cases import read_case, read_world, session_for
+from tabula.workbench.cases import open_case_file, read_case, read_world, session_for
 from tabula.workbench.pool import SessionPool, sync_recordings
 from tabula.workbench.store import MapInfo, Store
 
 __all__ = [
-    "MapInfo", "Store", "read_case", "read_world", "session_for", "SessionPool", "sync_recordings",
+    "MapInfo", "Store", "read_case", "read_world", "session_for", "open_case_file", "SessionPool", "sync_recordings",
     "synthesis_answer", "verification_answer", "simulation_answer", "program_parts", "map_picture",
     "export_program",
 ]
