@@ -17,14 +17,19 @@ from tabula import __version__
 from tabula.errors import TabulaError
 
 COMMANDS = ("validate", "parse", "synthesize", "bench", "export-encoding", "verify", "simulate", "render", "serve")
-"""Subcommands, in the order ``tabula --help`` lists them; each is a module of tabula.commands."""
+"""Subcommands, in the order ``tabula --help`` lists them; each is a module of tabula.commands, but for
+those in :data:`ELSEWHERE`."""
+
+ELSEWHERE = {"serve": "tabula.studio.command"}
+"""Subcommands whose module lives beside what it starts (the studio sits above tabula.commands)."""
 
 
 def _command_module(name: str):
+    module = ELSEWHERE.get(name, f"tabula.commands.{name.replace('-', '_')}")
     try:
-        return importlib.import_module(f"tabula.commands.{name.replace('-', '_')}")
+        return importlib.import_module(module)
     except ModuleNotFoundError as exc:
-        if exc.name == f"tabula.commands.{name.replace('-', '_')}":
+        if exc.name == module:
             return None
         raise
 

@@ -4,9 +4,9 @@ The order (README.md, "Layout"); an import counts wherever it is written (module
 function, under ``if TYPE_CHECKING``), in either form (``import x``, ``from x import y``, relative):
 
     base (errors, files, tabula/__init__) < model < language = sketch < synthesis < program
-    < picture = verify < session (session, feedback, bench, audit, workbench) < commands < cli = studio
+    < picture = verify < session (session, feedback, bench, audit, workbench) < commands < studio < cli
 
-Modules on one rank with different names (language and sketch, picture and verify, cli and studio)
+Modules on one rank with different names (language and sketch, picture and verify)
 are siblings and may not import each other. A module that is not in the table fails the test: a new
 module must be placed in a layer.
 """
@@ -32,8 +32,8 @@ LAYERS: tuple[tuple[str, int, tuple[str, ...]], ...] = (
     ("verify", 5, ("tabula.verify",)),
     ("session", 6, ("tabula.session", "tabula.feedback", "tabula.bench", "tabula.audit", "tabula.workbench")),
     ("commands", 7, ("tabula.commands",)),
-    ("cli", 8, ("tabula.cli",)),
     ("studio", 8, ("tabula.studio",)),
+    ("cli", 9, ("tabula.cli",)),
 )
 """(layer, rank, modules): a module belongs to the layer naming it or a package above it; ``tabula`` is
 only the package itself."""

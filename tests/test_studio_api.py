@@ -451,18 +451,13 @@ def test_a_loopback_studio_refuses_other_host_names():
 
 @pytest.fixture
 def served(monkeypatch):
-    """``tabula serve`` with uvicorn replaced: the calls it got, and the app its factory builds."""
+    """``tabula serve`` with uvicorn replaced: the calls it got (the app it was handed, the options)."""
     import uvicorn
 
-    from tabula.studio import from_environment
-
-    for name in ("TABULA_STUDIO_CASE", "TABULA_STUDIO_HOSTS"):
-        monkeypatch.setenv(name, "")  # restored after the test: tabula serve sets them
     calls = []
 
     def run(app, **options):
-        assert app == "tabula.studio.app:from_environment" and options["factory"] is True
-        calls.append((from_environment(), options))
+        calls.append((app, options))
 
     monkeypatch.setattr(uvicorn, "run", run)
     return calls

@@ -1,4 +1,6 @@
-"""Start the studio: a web page to draw a map's regions, record utterances and sketches, and see the program.
+"""The ``tabula serve`` command (it lives beside the studio it starts; :mod:`tabula.cli` dispatches to it).
+
+Start the studio: a web page to draw a map's regions, record utterances and sketches, and see the program.
 
 Listens on 127.0.0.1 (this machine only) unless --host says otherwise; the page is at
 http://HOST:PORT/. With CASE the page opens that case (its map and domain file are read once, here).
@@ -9,14 +11,9 @@ from __future__ import annotations
 
 import argparse
 import ipaddress
-import os
 import sys
 from pathlib import Path
 
-APP = "tabula.studio.app:from_environment"
-"""The studio's app factory, handed to uvicorn by name as to any ASGI server: the command line (this layer)
-does not import the studio beside it. The case and the host names travel in the environment."""
-CASE_VARIABLE, HOSTS_VARIABLE = "TABULA_STUDIO_CASE", "TABULA_STUDIO_HOSTS"  # read by from_environment
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -39,22 +36,21 @@ def run(args: argparse.Namespace) -> int:
     import uvicorn
 
     from tabula.errors import InputError
+    from tabula.studio.app import LOOPBACK_HOSTS, create_app
     from tabula.workbench import Store
     from tabula.workbench.cases import open_case_file
 
     if not 0 < args.port < 65536:
         raise InputError("--port", args.port, "must be a port number from 1 to 65535")
-    case = str(Path(args.case).resolve()) if args.case else ""
-    if case:
-        open_case_file(case, Store())  # bad input is one line and exit status 2 now, not a failing server
+    store = Store()
+    initial = open_case_file(str(Path(args.case).resolve()), store) if args.case else None  # bad input: exit 2 now
     local = is_loopback(args.host)
     if not local:
         print(f"tabula serve: warning: listening on {args.host}, not only on this machine: anyone who can reach "
               f"port {args.port} can use the studio, which has no login (use --host 127.0.0.1 to keep it local)",
               file=sys.stderr)
-    os.environ[CASE_VARIABLE] = case
-    os.environ[HOSTS_VARIABLE] = args.host if local else "*"
+    app = create_app(store, initial, allowed_hosts=(*LOOPBACK_HOSTS, args.host) if local else None)
     shown = f"[{args.host}]" if ":" in args.host else args.host
     print(f"tabula serve: the studio is at http://{shown}:{args.port}/ (Ctrl-C stops it)", file=sys.stderr)
-    uvicorn.run(APP, factory=True, host=args.host, port=args.port, log_level="warning")
+    uvicorn.run(app, host=args.host, port=args.port, log_level="warning")
     return 0
