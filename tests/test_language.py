@@ -6,6 +6,7 @@ import json
 import re
 
 import pytest
+from language_shapes import core, shape
 from reference_hints import REFERENCE_HINTS
 
 from conftest import REFERENCE_CASES, REPO
@@ -34,27 +35,36 @@ def office_parser() -> Parser:
     return Parser(load_domain("office"))
 
 
-def shape(hints: Hints) -> str:
-    """A compact, readable form: ``event <trigger> [detached] / command cmd1; alt1 | alt2 [detached]``."""
-    parts = []
-    for clause in hints.clauses:
-        text = clause.kind
-        if clause.trigger is not None:
-            text += f" <{clause.trigger.describe()}>"
-        if clause.commands:
-            text += " " + "; ".join(" | ".join(a.describe() for a in h.alternatives) for h in clause.commands)
-        if clause.detached:
-            text += f" [{', '.join(clause.detached)}]"
-        parts.append(text)
-    return " / ".join(parts)
-
-
 # ---------------------------------------------------------------- the reference suite
 
 
 @pytest.mark.parametrize("utterance", list(REFERENCE_HINTS), ids=lambda u: u[:40] or "empty")
 def test_reference_utterance_gives_the_hints_the_oracles_imply(parser, utterance):
-    assert parser.parse(utterance) == REFERENCE_HINTS[utterance]
+    assert core(parser.parse(utterance)) == REFERENCE_HINTS[utterance]
+
+
+# What issue 10 added to the reference utterances: openers, and words nothing uses (no constraints).
+REFERENCE_ADDITIONS = {
+    "Stop when I say exit.": ([None, "when"], ["stop/verb"]),
+    "when someone approaches the entry say hello": (["when", None], []),
+    "when someone approaches the aisle please say please be careful not to step in the spill": (
+        ["when", None], ["aisle/object -> aisle_1, aisle_2, aisle_3"]),
+    "Get groceries.": ([None], ["get/verb"]),
+    "when I arrive bring in the groceries": (["when", None], []),
+    "when I arrive bring them in": (["when", None], []),
+    "If they say yes": (["if"], []),
+}
+
+
+@pytest.mark.parametrize("utterance", list(REFERENCE_HINTS), ids=lambda u: u[:40] or "empty")
+def test_reference_utterance_openers_and_unused_words(parser, utterance):
+    from language_shapes import describe_unused
+
+    hints = parser.parse(utterance)
+    openers, unused = REFERENCE_ADDITIONS.get(utterance, ([None] * len(hints.clauses), []))
+    assert [c.opener for c in hints.clauses] == openers
+    assert [w for c in hints.clauses for w in describe_unused(c)] == unused
+    assert hints.constraints == ()
 
 
 def test_every_utterance_of_the_reference_cases_is_covered(reference_dir):
@@ -67,7 +77,7 @@ def test_reference_case_parses_with_its_own_world(reference_dir, path):
     case = load_case(path)
     parser = Parser(case.domain, case.world)
     for recording in case.recordings:
-        assert parser.parse(recording.utterance) == REFERENCE_HINTS[recording.utterance]
+        assert core(parser.parse(recording.utterance)) == REFERENCE_HINTS[recording.utterance]
 
 
 def test_parse_utterance_equals_a_reused_parser(home, parser):
@@ -115,7 +125,8 @@ PARAPHRASES = [
     ("Grab them", "command grab(_)"),
     ("Tell them a story", "command tell(_)"),
     ("Tell them dinner is ready", "command say('dinner is ready')"),
-    ("Ask them if they need help", "command say('if they need help')"),
+    # issue 10 (on purpose): an indirect question is asked directly (was say('if they need help'))
+    ("Ask them if they need help", "command say('Do you need help?')"),
     ("Ask would you like some water", "command say('would you like some water')"),
     ("say when you are ready", "command say('when you are ready')"),
     # clause orders and openers
@@ -128,18 +139,19 @@ PARAPHRASES = [
     ("Once someone is approaching say welcome", "event <when_approach()> / command say('welcome')"),
     ("When you hear yes, say thank you", "event <say('yes')> / command say('thank you')"),
     ("when you hear someone say stop go to the garage", "event <say('stop')> / command moveTo(garage)"),
+    # issue 10 (on purpose): "them" resolves to the groceries (was put(_, countertop))
     ("When you receive the groceries put them on the countertop",
-     "event <when_receive(groceries)> / command put(_, countertop)"),
+     "event <when_receive(groceries)> / command put(groceries, countertop)"),
     ("Until someone arrives, wait in the lobby", "event <when_approach()> / command [lobby]"),
     ("Go to the elevator before you go to the ballroom", "command moveTo(elevator) / event [ballroom]"),
     ("When the person is in the kitchen say hello", "event [kitchen] / command say('hello')"),
     ("Unless they say stop, keep going", "event <say('stop')> / command moveTo(_)"),
-    # two commands joined by "and" (one clause)
-    ("Pick up the toy and put it in the chest", "command grab(toy); put(_, chest)"),
+    # two commands joined by "and" (one clause); issue 10 (on purpose): it / them resolve (was put(_, ...))
+    ("Pick up the toy and put it in the chest", "command grab(toy); put(toy, chest)"),
     ("Go to the kitchen, grab the groceries, and put them in the cabinets.",
-     "command moveTo(kitchen); grab(groceries); put(_, cabinets)"),
+     "command moveTo(kitchen); grab(groceries); put(groceries, cabinets)"),
     ("Say hello and go to the kitchen", "command say('hello'); moveTo(kitchen)"),
-    ("Grab the toy, then put it in the chest", "command grab(toy); put(_, chest)"),
+    ("Grab the toy, then put it in the chest", "command grab(toy); put(toy, chest)"),
     ("go grab the toy", "command moveTo(_); grab(toy)"),
     # punctuation and quotes
     ('Say "when you are ready, come in" and go to the lobby',
@@ -168,7 +180,8 @@ PARAPHRASES = [
     ("Clean the kitchen", "command [kitchen]"),
     ("Wash the dishes", "command"),
     ("Stop.", "command"),
-    ("bring water to the kitchen", "command put(_, _) [kitchen]"),
+    # issue 10 (on purpose): "water" is unknown, so nothing is put (was put(_, _), filled with any item)
+    ("bring water to the kitchen", "command [kitchen]"),
     # multi-word names, plurals and numbers
     ("Go to the visitor center then tell the person the directions to the visitor center",
      "command moveTo(visitor center); tell(directions to the visitor center) [person]"),

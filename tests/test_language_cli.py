@@ -15,6 +15,7 @@ def test_text_output_lists_each_clause(run_cli):
     assert result.code == 0 and result.err == []
     assert result.out == [
         "clause 1 (event): when someone approaches the entry",
+        "  opener: when",
         "  trigger: when_approach()",
         "  detached: entry",
         "clause 2 (command): say hello",
@@ -23,7 +24,13 @@ def test_text_output_lists_each_clause(run_cli):
 
 
 def test_text_output_of_a_clause_with_nothing(run_cli):
-    assert run_cli("parse", "Stop.").out == ["clause 1 (command): Stop", "  (nothing)"]
+    assert run_cli("parse", "Groceries; kitchen").out == [
+        "clause 1 (command): Groceries", "  detached: groceries", "clause 2 (command): kitchen", "  detached: kitchen"]
+    assert run_cli("parse", "OK.").out == ["clause 1 (command): OK", "  (nothing)"]
+
+
+def test_text_output_names_unused_words(run_cli):
+    assert run_cli("parse", "Stop.").out == ["clause 1 (command): Stop", "  unused verb: 'stop' matched no action"]
 
 
 def test_text_output_of_an_empty_utterance(run_cli):
@@ -40,13 +47,18 @@ def test_json_output_is_the_documented_form(run_cli):
                 "kind": "command",
                 "commands": [{"alternatives": [{"action": "put", "args": {"item": None, "place": "cabinets"}}]}],
                 "detached": [],
+                "constraints": [],
+                "unused": [],
             },
             {
                 "text": "If they say yes",
                 "kind": "event",
                 "commands": [],
                 "detached": [],
+                "opener": "if",
                 "trigger": {"action": "say", "args": {"speech": "yes"}},
+                "constraints": [],
+                "unused": [],
             },
         ]
     }

@@ -172,8 +172,8 @@ LEMMA_ONLY = [
     ("put the toys in the chest", [ActionCall(action="put", args=("toy", "chest"))]),
     ("say hello", [ActionCall(action="say", args=(Speech(text="hello"),))]),
     ("Put them in the cabinets.", [ActionCall(action="put", args=(Hole(category="grabbable"), "cabinets"))]),
-    ("Pick up the toys and bring them in",
-     [ActionCall(action="grab", args=("toy",)), ActionCall(action="put", args=(Hole(category="grabbable"), Hole(category="container")))]),
+    ("Pick up the toys and bring them in",  # "them" resolves to the toys (issue 10)
+     [ActionCall(action="grab", args=("toy",)), ActionCall(action="put", args=("toy", Hole(category="container")))]),
     ("tell the story of Cinderella", [ActionCall(action="tell", args=("Cinderella",))]),
     ("Get groceries.", []),
 ]
@@ -187,10 +187,11 @@ def test_lemma_lists_work_without_wordnet(no_wordnet, utterance, calls):
 
 
 def test_reference_hints_are_the_same_without_wordnet(no_wordnet):
+    from language_shapes import core
     from reference_hints import REFERENCE_HINTS
 
     parser = Parser(load_domain("home"), use_wordnet=False)
-    assert {text: parser.parse(text) for text in REFERENCE_HINTS} == REFERENCE_HINTS
+    assert {text: core(parser.parse(text)) for text in REFERENCE_HINTS} == REFERENCE_HINTS
 
 
 def test_lemma_only_triggers_and_inflections(no_wordnet):

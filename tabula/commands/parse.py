@@ -42,21 +42,28 @@ def render_json(hints: Hints, domain: Domain) -> str:
 
 
 def render_text(hints: Hints) -> str:
-    """One block per clause: its kind and text, then its trigger, commands and detached entities."""
+    """One block per clause: its kind and text, then its opener, trigger, commands, detached entities,
+    constraints and unused words."""
     if not hints.clauses:
         return "(no clauses)\n"
     return "".join(_clause_text(n, clause) for n, clause in enumerate(hints.clauses, 1))
 
 
 def _clause_text(number: int, clause: Clause) -> str:
-    """The text block of one clause."""
+    """The text block of one clause: opener, trigger, commands, detached, constraints, unused words."""
     lines = [f"clause {number} ({clause.kind}): {clause.text}"]
+    if clause.opener is not None:
+        lines.append(f"  opener: {clause.opener}")
     if clause.trigger is not None:
         lines.append(f"  trigger: {clause.trigger.describe()}")
     for hint in clause.commands:
         lines.append(f"  command: {' | '.join(a.describe() for a in hint.alternatives)}")
     if clause.detached:
         lines.append(f"  detached: {', '.join(clause.detached)}")
+    for constraint in clause.constraints:
+        lines.append(f"  constraint ({constraint.kind}): {constraint.property}")
+    for word in clause.unused:
+        lines.append(f"  unused {word.kind}: {word.describe()}")
     if len(lines) == 1:
         lines.append("  (nothing)")
     return "\n".join(lines) + "\n"

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal, Sequence
 
+from tabula.language.counts import count_start
 from tabula.language.entities import EntityMatch
 from tabula.language.lexicon import Lexicon
 from tabula.language.tokens import Token, span_text
@@ -34,6 +35,7 @@ from tabula.language.words import (
     JOINERS,
     MULTIWORD_SUBORDINATORS,
     NARRATIVE_CUES,
+    NEGATORS,
     PARTICLES,
     SAY_VERBS,
     SEQUENCE_FILLERS,
@@ -79,15 +81,16 @@ class Part:
     end: int
     verbs: tuple[Verb, ...]
     subject_end: int = 0
+    opener: str | None = None
 
     def text(self, text: str, tokens: Sequence[Token]) -> str:
         """The clause as typed, without edge punctuation and edge "and / then"."""
-        inner = list(tokens[self.start : self.end])
-        while inner and (inner[0].kind == "punct" or inner[0].norm in EDGE_WORDS):
-            inner.pop(0)
-        while inner and (inner[-1].kind == "punct" or inner[-1].norm in EDGE_WORDS):
-            inner.pop()
-        return span_text(text, inner)
+        first, last = self.start, self.end
+        while first < last and (tokens[first].kind == "punct" or tokens[first].norm in EDGE_WORDS):
+            first += 1
+        while last > first and (tokens[last - 1].kind == "punct" or tokens[last - 1].norm in EDGE_WORDS):
+            last -= 1
+        return span_text(text, list(tokens[first:last]))
 
 
 class SentenceReader:
@@ -99,6 +102,8 @@ class SentenceReader:
         self.entities = entities
         self._lex = lexicon
         self._entity_at = {i: e for e in entities for i in range(e.start, e.end)}
+        self._verb_cache: dict[int, str | None] = {}
+        self._verbal_ahead: list[bool] | None = None
 
     # ------------------------------------------------------------ token tests
 
@@ -113,13 +118,37 @@ class SentenceReader:
         return 0 <= i < len(self.tokens) and self.tokens[i].kind == "punct"
 
     def verb_at(self, i: int) -> str | None:
-        """The base form of the verb at ``i``, or None if the token cannot be a verb there."""
-        word = self.word(i)
-        if word is None or i in self._entity_at:
+        """The base form of the verb at ``i``, or None if the token cannot be a verb there (cached)."""
+        if i not in self._verb_cache:
+            word = self.word(i)
+            blocked = word is None or i in self._entity_at or self.word(i - 1) in BLOCKS_VERB
+            self._verb_cache[i] = None if blocked else self._lex.base_form(word)  # type: ignore[arg-type]
+        return self._verb_cache[i]
+
+    def is_negator(self, i: int) -> bool:
+        """True for a word that negates the verb after it: not, never, don't, without..."""
+        token = self.tokens[i] if 0 <= i < len(self.tokens) else None
+        return token is not None and token.is_word and token.text.lower().replace("’", "'") in NEGATORS
+
+    def negated_verb_after(self, k: int) -> int | None:
+        """The index of the verb a negator at ``k`` negates ("do not go", "never go"), if one follows."""
+        if self.word(k) == "do" and self.is_negator(k + 1):
+            k += 1
+        if not self.is_negator(k):
             return None
-        if self.word(i - 1) in BLOCKS_VERB:
-            return None
-        return self._lex.base_form(word)
+        j = k + 1
+        while self.word(j) in ("ever", "even", "please", "just"):
+            j += 1
+        return j if self.verb_at(j) else None
+
+    def _verbal_from(self, j: int) -> bool:
+        """True when an auxiliary or a verb stands at ``j`` or later, before any punctuation (one pass)."""
+        if self._verbal_ahead is None:
+            ahead = [False] * (len(self.tokens) + 1)
+            for k in range(len(self.tokens) - 1, -1, -1):
+                ahead[k] = not self.is_punct(k) and (self.is_auxiliary(k) or bool(self.verb_at(k)) or ahead[k + 1])
+            self._verbal_ahead = ahead
+        return 0 <= j < len(self._verbal_ahead) and self._verbal_ahead[j]
 
     def _is_base(self, i: int, verb: str | None) -> bool:
         """True when the token at ``i`` is the verb in its base (imperative) form."""
@@ -160,12 +189,7 @@ class SentenceReader:
         length = self._opener_words(i)
         if not length or (self.word(i), self.word(i + 1)) in SEQUENCE_FILLERS or self._asked(i):
             return 0
-        for j in range(i + length, len(self.tokens)):
-            if self.is_punct(j):
-                return 0
-            if self.is_auxiliary(j) or self.verb_at(j):
-                return length
-        return 0
+        return length if self._verbal_from(i + length) else 0
 
     def _opener_words(self, i: int) -> int:
         """How many words of an opener stand at ``i``, verb or no verb."""
@@ -202,19 +226,24 @@ class SentenceReader:
 
     def event(self, start: int, opener: int) -> Part:
         """The event clause opened at ``start`` by ``opener`` tokens."""
+        words = " ".join(self.word(k) or "" for k in range(start, start + opener))
         index, verb = self._event_verb(start + opener)
         if index is None:
             end = self._event_end(start + opener)
-            return Part("event", start, end, (), end)
+            return Part("event", start, end, (), end, words)
         particle = self._adjacent_particle(index, verb, len(self.tokens)) if verb else None
         after = index + (2 if particle else 1)
         speech = self.speech(index, verb, len(self.tokens), event=True) if verb else None
         end = speech.end if speech else self._event_end(after)
-        return Part("event", start, end, (Verb(index, verb, end, particle, index + 1 if particle else None, speech),), index)
+        verbs = (Verb(index, verb, end, particle, index + 1 if particle else None, speech),)
+        return Part("event", start, end, verbs, index, words)
 
     def _event_verb(self, j: int) -> tuple[int | None, str | None]:
         """The event's verb after its subject: (index, base), base None for a bare auxiliary."""
         while j < len(self.tokens) and not self.is_punct(j):
+            negated = self.negated_verb_after(j)
+            if negated is not None:
+                return negated, self.verb_at(negated)  # "if they don't answer": the negated verb (no trigger)
             if self.is_auxiliary(j):
                 k = j + 1 + (self.word(j + 1) == "not")
                 verb = self.verb_at(k)
@@ -230,6 +259,9 @@ class SentenceReader:
         while k < len(self.tokens):
             if self.is_punct(k) or self.word(k) in COMMAND_CUES or self.opener_length(k) or self.command_verb_at(k):
                 return k
+            after = self.negated_verb_after(k)
+            if after is not None and self.command_verb_at(after):
+                return k  # "when I arrive don't go in": the negation belongs to the command
             k += 1
         return k
 
@@ -248,13 +280,23 @@ class SentenceReader:
         return Part("command", start, end, self._verbs(heads, end))
 
     def _heads_command(self, k: int, verb: str, after_head: bool, end: int) -> bool:
-        """Whether the verb at ``k`` heads a command of its own."""
-        if not after_head or self._joined(k):
+        """Whether the verb at ``k`` heads a command of its own (a negated verb always does)."""
+        if not after_head or self._joined(k) or self.negator_before(k) is not None:
             return True
         return bool(self._lex.actions(verb, self._adjacent_particle(k, verb, end), "command"))
 
+    def negator_before(self, k: int) -> int | None:
+        """The negator right before the verb at ``k`` ("don't go", "do not ever go", "without going")."""
+        j = k - 1
+        while self.word(j) in ("ever", "even", "please", "just"):
+            j -= 1
+        return j if j >= 0 and self.is_negator(j) and self.negated_verb_after(j - (self.word(j - 1) == "do")) == k else None
+
     def _joined(self, k: int) -> bool:
-        """True when 'and', 'then' or a comma stands before ``k``."""
+        """True when 'and', 'then' or a comma stands before ``k`` (a negator between them allowed)."""
+        negator = self.negator_before(k)
+        if negator is not None:
+            k = negator - (self.word(negator - 1) == "do")
         before = self.tokens[k - 1] if k > 0 else None
         return before is not None and (before.norm in JOINERS or before.text in JOINERS)
 
@@ -311,7 +353,7 @@ class SentenceReader:
         if s < limit and self.tokens[s].kind == "quote":
             text = self.tokens[s].quoted.strip(SPEECH_TRIM)
             return SpeechSpan(s, s + 1, " ".join(text.split())) if text else None
-        end = self._speech_end(s, limit, event)
+        end = count_start(self, s, self._speech_end(s, limit, event))
         if narrative_check and self._narrative(s, end):
             return None
         text = span_text(self.text, list(self.tokens[s:end])).strip(SPEECH_TRIM)
@@ -346,7 +388,10 @@ class SentenceReader:
         return limit
 
     def _command_follows(self, k: int, limit: int) -> bool:
-        """True when a lemma-listed command verb follows the joining words at ``k``."""
+        """True when a lemma-listed command verb (perhaps negated) follows the joining words at ``k``."""
         while k < limit and (self.tokens[k].norm in JOINERS or self.tokens[k].text in JOINERS):
             k += 1
+        negated = self.negated_verb_after(k)
+        if negated is not None:
+            k = negated
         return k < limit and self._lemma_command_at(k)

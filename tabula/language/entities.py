@@ -3,7 +3,9 @@
 Names are matched longest first ("directions to the visitor center" before "visitor center"),
 on Porter stems so plurals and singulars meet ("toys" -> toy, "cabinet" -> cabinets). Number
 words count as digits ("aisle one" -> aisle_1). A world name missing from the catalog counts as a
-location (a region also as a room), since every world name is a place the robot can go to.
+location (a region also as a room), since every world name is a place the robot can go to. A world name
+spelt differently from a catalog name with the same words ("Kitchen", "aisle 1") is the name used,
+with the catalog's categories: it is the place that exists.
 """
 
 from __future__ import annotations
@@ -43,12 +45,19 @@ class EntityIndex:
     def __init__(self, domain: Domain, world: World | None, stem: Callable[[str], str]) -> None:
         self._stem = stem
         self._names: dict[tuple[str, ...], tuple[str, tuple[str, ...]]] = {}
+        catalog = {e.name for e in domain.catalog}
         for entity in domain.catalog:
             self._add(entity.name, entity.categories)
         if world is not None:
+            present = set(world.names)
             for name in world.names:
-                self._add(name, ("location", "room") if world.is_region(name) else ("location",))
+                self._add_world(name, ("location", "room") if world.is_region(name) else ("location",), catalog - present)
         self._longest = max((len(k) for k in self._names), default=0)
+
+    @property
+    def named(self) -> tuple[tuple[str, tuple[str, ...]], ...]:
+        """Every recognised name with its words, catalog first (for suggestions)."""
+        return tuple((name, tuple(name_words(name))) for name, _ in self._names.values())
 
     def key(self, word: str) -> str:
         """The form a word is compared in: lower case, number words as digits, Porter-stemmed."""
@@ -60,6 +69,15 @@ class EntityIndex:
         key = tuple(self.key(w) for w in name_words(name))
         if key and key not in self._names:  # the catalog comes first and wins
             self._names[key] = (name, categories)
+
+    def _add_world(self, name: str, categories: tuple[str, ...], absent: set[str]) -> None:
+        """Index a world name; one spelling a catalog name the world lacks ("Kitchen") takes its place."""
+        key = tuple(self.key(w) for w in name_words(name))
+        owner = self._names.get(key)
+        if owner is not None and owner[0] in absent:
+            self._names[key] = (name, owner[1])
+            return
+        self._add(name, categories)
 
     def find(self, tokens: Sequence[Token]) -> list[EntityMatch]:
         """Entities named in ``tokens``, left to right, longest match first, without overlaps."""

@@ -1,38 +1,49 @@
 """Utterance -> :class:`~tabula.model.hints.Hints` for one domain (and optionally one world).
 
-Each command verb yields a command hint whose alternatives are the actions it names, arguments
-filled from the entities after it: each parameter takes the first unused entity of its category,
-else a hole; a speech parameter takes the verb's speech and an action needing speech without any is
-dropped (speech is never invented). Among the alternatives, those that use the most of what was
-said (entities and speech) are kept, in domain order; after a say-verb ("say", "shout"...) only
-actions taking speech are candidates when the domain has any. Entities no command or trigger takes are
-detached; entities in speech or in an event's subject are not entities of the clause.
+Each sentence is split into clauses (:mod:`tabula.language.clauses`); each command verb is read into
+commands and constraints (:mod:`tabula.language.reading`), each event clause into its opener and
+trigger; order constraints join clauses of a sentence (:mod:`tabula.language.order`); every word
+nothing used is reported (:mod:`tabula.language.unused`). Entities no command, trigger or constraint
+takes are detached; entities in speech or in an event's subject are not entities of the clause.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from bisect import bisect_left, bisect_right
 from typing import Sequence
 
-from tabula.model.domain import ActionSchema, Domain
-from tabula.model.hints import ActionCall, Argument, Clause, CommandHint, Hints, Hole, Speech
+from tabula.errors import InputError
+from tabula.model.domain import Domain
+from tabula.model.hints import ActionCall, Clause, Hints, UnusedWord
 from tabula.model.world import World
-from tabula.language.clauses import Part, SentenceReader, SpeechSpan, Verb
+from tabula.language.clauses import Part, SentenceReader, Verb
 from tabula.language.entities import EntityIndex, EntityMatch
+from tabula.language.filling import best_filled
 from tabula.language.lexicon import Lexicon
-from tabula.language.tokens import sentences, tokenize
-from tabula.language.words import HEAR_VERBS, SAY_VERBS
+from tabula.language.order import Draft, order_constraints
+from tabula.language.pronouns import Discourse, Pronouns
+from tabula.language.reading import VerbContext, VerbReader
+from tabula.language.tokens import Token, sentences, tokenize
+from tabula.language.unused import Suggester, unused_words
+from tabula.language.words import HEAR_VERBS, PRONOUN_AGREEMENT
 
-__all__ = ["Parser", "parse_utterance"]
+__all__ = ["Parser", "parse_utterance", "MAX_UTTERANCE_CHARS", "MAX_UTTERANCE_WORDS"]
+
+MAX_UTTERANCE_CHARS = 20_000
+"""The longest utterance parsed, in characters (longer: InputError)."""
+
+MAX_UTTERANCE_WORDS = 2_000
+"""The most words an utterance may have (more: InputError)."""
 
 
-@dataclass(frozen=True)
-class _Filled:
-    """One alternative: the call, the entities it uses, and how much of the clause it uses."""
-
-    call: ActionCall
-    used: tuple[EntityMatch, ...]
-    score: int
+def _check_length(text: str, tokens: Sequence[Token] | None = None) -> None:
+    """InputError when the utterance is longer than the stated limits."""
+    if len(text) > MAX_UTTERANCE_CHARS:
+        raise InputError("utterance", f"{len(text)} characters", f"longer than {MAX_UTTERANCE_CHARS} characters")
+    if tokens is not None:
+        words = sum(t.is_word for t in tokens)
+        if words > MAX_UTTERANCE_WORDS:
+            raise InputError("utterance", f"{words} words", f"more than {MAX_UTTERANCE_WORDS} words")
 
 
 class Parser:
@@ -53,104 +64,123 @@ class Parser:
         stemmer = PorterStemmer()
         self._entities = EntityIndex(domain, world, stemmer.stem)
         self._lexicon = Lexicon(domain, _wordnet_loader() if use_wordnet else None)
+        self._verbs = VerbReader(domain, self._lexicon)
+        lemmas = [lemma for a in domain.actions if a.is_command for lemma in a.lemmas]
+        self._suggest = Suggester(self._entities.named, lemmas, self._entities.key)
+        self._place = domain.action(domain.move_action).params[0].category
 
     def parse(self, text: str) -> Hints:
-        """The hints of one utterance: its clauses in order ("" has none)."""
+        """The hints of one utterance: its clauses in order ("" has none); InputError past the length limits."""
+        _check_length(text)
         tokens = tokenize(text)
+        _check_length(text, tokens)
+        discourse = Discourse()
         clauses: list[Clause] = []
-        for sentence in sentences(tokens):
+        for n, sentence in enumerate(sentences(tokens)):
             reader = SentenceReader(text, sentence, self._entities.find(sentence), self._lexicon)
-            clauses.extend(self._clause(reader, part) for part in reader.parts())
+            parts = reader.parts()
+            spoken = _spoken(parts)
+            discourse.add(n, [e for e in reader.entities if e.start not in spoken], [reader.word(i) for i in range(len(sentence))])
+            drafts = [self._draft(reader, part, n, discourse, spoken) for part in parts]
+            clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
         return Hints(clauses=tuple(clauses))
 
-    # ------------------------------------------------------------ clauses
+    # ------------------------------------------------------------ drafts
 
-    def _clause(self, reader: SentenceReader, part: Part) -> Clause:
-        """The clause model of one part of a sentence."""
+    def _draft(self, reader: SentenceReader, part: Part, sentence: int, discourse: Discourse, spoken: set[int]) -> Draft:
+        """The draft of one clause: its readings (command) or trigger (event)."""
         text = part.text(reader.text, reader.tokens)
         if part.kind == "event":
-            return self._event(reader, part, text)
-        return self._command_clause(reader, part, text)
-
-    def _command_clause(self, reader: SentenceReader, part: Part, text: str) -> Clause:
-        """A command clause: one hint per verb that names an action, the rest detached."""
-        entities = _entities_in(reader.entities, part.start, part.end, part.verbs)
-        commands: list[CommandHint] = []
-        used: set[EntityMatch] = set()
+            return self._event(reader, part, text, spoken)
+        entities = _entities_in(reader.entities, part.start, part.end, spoken)
+        starts = [e.start for e in entities]
+        readings = []
         for verb in part.verbs:
-            args = [e for e in entities if verb.index < e.start < verb.end]
-            alternatives = self._alternatives(self._command_actions(verb), args, verb.speech)
-            if alternatives:
-                commands.append(CommandHint(alternatives=tuple(a.call for a in alternatives)))
-                used.update(e for a in alternatives for e in a.used)
-        return Clause(text=text, kind="command", commands=tuple(commands), detached=_detached(entities, used))
+            span = tuple(entities[bisect_right(starts, verb.index):bisect_left(starts, verb.end)])
+            pronouns = Pronouns(discourse, sentence, [(k, reader.word(k)) for k in range(verb.index + 1, verb.end)
+                                                      if reader.word(k) in PRONOUN_AGREEMENT and k not in spoken])
+            reading = self._verbs.read(VerbContext(reader, part, verb, span, pronouns, discourse.last_calls))
+            if reading.commands:
+                discourse.last_calls = reading.commands[-1].alternatives
+            readings.append(reading)
+        return Draft(part, text, tuple(entities), readings=tuple(readings))
 
-    def _command_actions(self, verb: Verb) -> tuple[str, ...]:
-        """The actions a command verb names; a say-verb keeps only those that take speech, if any do."""
-        actions = self._lexicon.actions(verb.base, verb.particle, "command")
-        if verb.base in SAY_VERBS:
-            speaking = tuple(a for a in actions if any(p.is_speech for p in self.domain.action(a).params))
-            return speaking or actions
-        return actions
+    def _event(self, reader: SentenceReader, part: Part, text: str, spoken: set[int]) -> Draft:
+        """An event clause: its trigger (if its verb names one and is not negated) and what it covers."""
+        entities = _entities_in(reader.entities, part.subject_end, part.end, spoken)
+        verb = part.verbs[0] if part.verbs else None
+        opener = range(part.start, part.start + len((part.opener or "").split()))
+        negated = verb is not None and reader.negator_before(verb.index) is not None
+        trigger, used = (None, set()) if negated else self._trigger(verb, entities)
+        covered = set(opener)
+        reported: list[tuple[int, UnusedWord]] = []
+        if trigger is not None and verb is not None:
+            covered |= set(range(part.start, verb.index + 1)) | ({verb.particle_index} - {None})  # type: ignore[operator]
+        elif negated and verb is not None:
+            word = reader.word(verb.index) or ""
+            reported.append((verb.index, UnusedWord(word=word, kind="verb",
+                                                    reason="is a negated condition, which is not supported (say 'unless ...')")))
+        return Draft(part, text, tuple(entities), trigger=trigger, trigger_used=frozenset(used),
+                     covered=frozenset(covered), reported=tuple(reported))
 
-    def _event(self, reader: SentenceReader, part: Part, text: str) -> Clause:
-        """An event clause: its trigger (if its verb names one) and detached entities."""
-        entities = _entities_in(reader.entities, part.subject_end, part.end, part.verbs)
-        trigger, used = self._trigger(part.verbs[0] if part.verbs else None, entities)
-        return Clause(text=text, kind="event", detached=_detached(entities, used), trigger=trigger)
-
-    def _trigger(self, verb: Verb | None, entities: list[EntityMatch]) -> tuple[ActionCall | None, set[EntityMatch]]:
+    def _trigger(self, verb: Verb | None, entities: Sequence[EntityMatch]) -> tuple[ActionCall | None, set[EntityMatch]]:
         """The trigger an event verb names (hearing is someone saying) and the entities it uses."""
         if verb is None or verb.base is None:
             return None, set()
         base = "say" if verb.base in HEAR_VERBS else verb.base
         args = [e for e in entities if e.start > verb.index]
-        alternatives = self._alternatives(self._lexicon.actions(base, verb.particle, "trigger"), args, verb.speech)
-        if not alternatives:
+        speech = verb.speech.text if verb.speech else None
+        filled = best_filled(self.domain, self._lexicon.actions(base, verb.particle, "trigger"), args, speech)
+        if not filled:
             return None, set()
-        return alternatives[0].call, set(alternatives[0].used)
+        return filled[0].call, set(filled[0].used)
 
-    # ------------------------------------------------------------ arguments
+    # ------------------------------------------------------------ clauses
 
-    def _alternatives(self, actions: Sequence[str], entities: list[EntityMatch], speech: SpeechSpan | None) -> list[_Filled]:
-        """The actions filled with the clause's entities and speech; those using the most are kept."""
-        filled = [f for f in (_fill(self.domain.action(a), entities, speech) for a in actions) if f is not None]
-        best = max((f.score for f in filled), default=0)
-        return [f for f in filled if f.score == best]
-
-
-def _fill(action: ActionSchema, entities: list[EntityMatch], speech: SpeechSpan | None) -> _Filled | None:
-    """``action`` with each parameter given the first unused entity of its category (or speech, or a hole)."""
-    args: list[Argument] = []
-    used: list[EntityMatch] = []
-    for param in action.params:
-        if param.is_speech:
-            if speech is None:
-                return None
-            args.append(Speech(text=speech.text))
-            continue
-        entity = next((e for e in entities if e not in used and param.category in e.categories), None)
-        if entity is None:
-            args.append(Hole(category=param.category))
-        else:
-            args.append(entity.name)
-            used.append(entity)
-    score = len(used) + sum(isinstance(a, Speech) for a in args)
-    return _Filled(ActionCall(action=action.name, args=tuple(args)), tuple(used), score)
-
-
-def _entities_in(entities: Sequence[EntityMatch], start: int, end: int, verbs: Sequence[Verb]) -> list[EntityMatch]:
-    """The entities of tokens ``start`` to ``end`` that are not inside speech."""
-    spoken = [(v.speech.start, v.speech.end) for v in verbs if v.speech is not None]
-    return [
-        e for e in entities
-        if start <= e.start and e.end <= end and not any(s <= e.start < t for s, t in spoken)
-    ]
+    def _clause(self, reader: SentenceReader, draft: Draft, spoken: set[int]) -> Clause:
+        """The clause model of a draft, with its detached entities and unused words."""
+        part = draft.part
+        used = set(draft.trigger_used) | set(draft.quiet)
+        covered = set(draft.covered) | {k for e in reader.entities if part.start <= e.start < part.end
+                                        for k in range(e.start, e.end)}
+        covered |= {k for k in spoken if part.start <= k < part.end}
+        reported = list(draft.reported)
+        heads: dict[int, str] = {}
+        for verb, reading in zip(part.verbs, draft.readings):
+            used |= reading.used | reading.quiet
+            covered |= reading.tokens | {k for e in reading.quiet for k in range(e.start, e.end)}
+            reported += reading.unused
+            if not reading.commands and not reading.constraints and verb.index not in reading.tokens:
+                heads[verb.index] = reader.word(verb.index) + (f" {verb.particle}" if verb.particle else "")  # type: ignore[operator]
+                covered |= {verb.particle_index} - {None}  # type: ignore[operator]
+        if part.kind == "event" and draft.trigger is None and part.verbs and part.verbs[0].base:
+            verb = part.verbs[0]
+            if verb.index not in covered and all(k != verb.index for k, _ in reported):
+                reported.append((verb.index, UnusedWord(word=reader.word(verb.index) or "", kind="verb",
+                                                        reason="matched no event the robot can wait for")))
+        unused = unused_words(reader, part, covered, heads, reported, self._suggest)
+        detached = tuple(dict.fromkeys(e.name for e in draft.entities if e not in used))
+        constraints = tuple(dict.fromkeys(c for r in draft.readings for c in r.constraints)) + draft.constraints
+        return Clause(text=draft.text, kind=part.kind, commands=tuple(h for r in draft.readings for h in r.commands),
+                      detached=detached, trigger=draft.trigger, opener=part.opener, constraints=constraints,
+                      unused=unused)
 
 
-def _detached(entities: list[EntityMatch], used: set[EntityMatch]) -> tuple[str, ...]:
-    """Names of the entities nothing used, first occurrence first."""
-    return tuple(dict.fromkeys(e.name for e in entities if e not in used))
+def _spoken(parts: Sequence[Part]) -> set[int]:
+    """Token indices inside speech, over all clauses of a sentence."""
+    return {k for p in parts for v in p.verbs if v.speech is not None for k in range(v.speech.start, v.speech.end)}
+
+
+def _entities_in(entities: Sequence[EntityMatch], start: int, end: int, spoken: set[int]) -> list[EntityMatch]:
+    """The entities of tokens ``start`` to ``end`` that are not inside speech (``entities`` are in order)."""
+    first = bisect_left([e.start for e in entities], start)
+    out = []
+    for e in entities[first:]:
+        if e.start >= end:
+            break
+        if e.end <= end and e.start not in spoken:
+            out.append(e)
+    return out
 
 
 def _wordnet_loader():

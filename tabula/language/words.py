@@ -25,6 +25,30 @@ __all__ = [
     "NARRATIVE_CUES",
     "EDGE_WORDS",
     "COMMAND_CUES",
+    "NEGATORS",
+    "NEGATION_GAP",
+    "NEGATION_CANCELLERS",
+    "AVOID_PHRASES",
+    "EXCLUDERS",
+    "RELATIONS",
+    "FRAME_VERBS",
+    "ASPECT_VERBS",
+    "PATROL_VERBS",
+    "PATROL_ADVERBS",
+    "PATROL_PHRASES",
+    "CHECK_VERBS",
+    "CATEGORY_NOUNS",
+    "COUNT_WORDS",
+    "COUNT_NOUNS",
+    "MAX_REPEAT",
+    "GREETINGS",
+    "DELIVERY_VERBS",
+    "ESCORT_VERBS",
+    "NARRATIVE_DELIVERY_VERBS",
+    "DESTINATION_PREPOSITIONS",
+    "LOCATIVE_PREPOSITIONS",
+    "PRONOUN_AGREEMENT",
+    "CLOSED_WORDS",
 ]
 
 SUBORDINATORS = frozenset({"when", "whenever", "if", "once", "after", "before", "until", "unless"})
@@ -128,3 +152,105 @@ EDGE_WORDS = frozenset({"and", "or", "then"})
 
 COMMAND_CUES = frozenset({"please", "kindly", "then", ","})
 """Words that end an event clause and start the command that follows ("when I arrive, ...")."""
+
+NEGATORS = frozenset({"not", "never", "don't", "dont", "doesn't", "didn't", "mustn't", "shouldn't", "can't", "cannot",
+                      "won't", "shan't", "without"})
+"""Words that negate the verb after them (compared as typed, lower case, with ' for ’)."""
+
+NEGATION_GAP = frozenset({"please", "ever", "even", "just", "you", "i", "we", "to", "do", "robot", "at", "all",
+                          "be", "want", "like", "need", "wish", "mind", "go", "and"})
+"""Words that may stand between a negator and its verb: "don't you ever go", "I don't want you to go"."""
+
+NEGATION_CANCELLERS = frozenset({"forget", "fail", "hesitate", "neglect", "stop"})
+"""A negated one of these makes the next verb positive: "don't forget to say goodbye"."""
+
+AVOID_PHRASES = (
+    ("stay", "away", "from"), ("keep", "away", "from"), ("stay", "out", "of"), ("keep", "out", "of"),
+    ("steer", "clear", "of"), ("keep", "clear", "of"), ("stay", "clear", "of"), ("keep", "off"), ("stay", "off"),
+    ("avoid", "going", "to"), ("avoid", "going", "into"), ("avoid", "entering"), ("avoid",),
+)
+"""Verbs (and phrases) meaning "never be at": their places become an avoid constraint."""
+
+EXCLUDERS = (("but", "not"), ("and", "not"), ("except", "for"), ("other", "than"), ("apart", "from"), ("not",),
+             ("except",), ("excluding",), ("but", "never"))
+"""Words that exclude the entities after them from the command: "go to the kitchen but not the garage"."""
+
+RELATIONS = MappingProxyType({"before": "before", "after": "after", "until": "until", "till": "until"})
+"""Order words inside a command ("go to a before b") or opening an event clause."""
+
+FRAME_VERBS = frozenset({"want", "like", "need", "wish", "love", "remember", "forget", "fail", "hesitate", "neglect",
+                         "try", "mind", "make", "sure", "ensure", "able", "allowed", "supposed", "going", "gonna",
+                         "wanna", "have", "please", "would", "let"})
+"""Verbs that frame the command after them ("I want you to ...", "make sure to ..."): never reported unused."""
+
+ASPECT_VERBS = frozenset({"keep", "continue", "start", "begin", "go"})
+"""Verbs that frame a gerund after them ("keep checking", "go on patrolling"): not reported when one follows."""
+
+PATROL_VERBS = frozenset({"patrol", "monitor", "guard", "circle", "sweep", "survey"})
+"""Verbs that mean keep visiting by themselves: their places become a patrol constraint (and moves)."""
+
+PATROL_ADVERBS = frozenset({"repeatedly", "regularly", "continuously", "constantly", "periodically", "forever"})
+"""Adverbs that make the motion or check beside them a patrol ("repeatedly visit the hallway")."""
+
+PATROL_PHRASES = (("keep", "an", "eye", "on"), ("keep", "watch", "over"), ("keep", "watch", "on"), ("watch", "over"),
+                  ("keep", "checking", "on"), ("keep", "checking"), ("keep", "visiting"), ("keep", "going", "to"),
+                  ("keep", "going", "back", "to"), ("keep", "coming", "back", "to"), ("keep", "patrolling"),
+                  ("keep", "monitoring"), ("keep", "on", "checking"), ("continue", "checking"), ("continue", "patrolling"),
+                  ("keep", "inspecting"), ("keep", "walking"), ("keep", "circling"))
+"""Phrases that mean keep visiting the places after them: a patrol constraint (and one move each)."""
+
+CHECK_VERBS = frozenset({"check", "inspect", "watch", "visit", "look", "see", "examine", "monitor", "patrol", "guard",
+                         "survey", "sweep", "circle", "go", "walk", "come"})
+"""In a patrol, these verbs mean going to the place ("keep checking the hallway" -> moveTo(hallway))."""
+
+CATEGORY_NOUNS = frozenset({
+    "story", "stories", "tale", "tales", "joke", "jokes", "thing", "things", "item", "items", "object", "objects",
+    "stuff", "room", "rooms", "place", "places", "area", "areas", "spot", "way", "time", "times", "everywhere",
+    "anywhere", "somewhere", "else", "house", "while", "minute", "minutes", "moment", "second", "seconds",
+})
+"""Nouns that stand for any entity of a category ("a story", "every room"), never reported unused.
+"house" is here: "Move around the house" (the reference suite) names the whole world."""
+
+COUNT_WORDS = MappingProxyType({"once": 1, "twice": 2, "thrice": 3})
+"""Counts said in one word; "N times" / "<number word> times" are counts too."""
+
+COUNT_NOUNS = frozenset({"times", "time"})
+"""The noun of a count: "three times"."""
+
+MAX_REPEAT = 10
+"""The largest count a command is repeated by ("say hello 3 times"); a larger count is reported, not obeyed."""
+
+GREETINGS = MappingProxyType({"greet": "Hello!", "hail": "Hello!", "salute": "Hello!", "welcome": "Welcome!",
+                              "thank": "Thank you!", "farewell": "Goodbye!"})
+"""Speech verbs said without words: the fixed text a robot says for them ("greet them" -> say("Hello!"))."""
+
+DELIVERY_VERBS = frozenset({"take", "bring", "carry", "move", "deliver", "hand", "give", "pass", "transport", "return",
+                            "bring back", "take back"})
+"""Verbs that deliver an item to a place or a person: "take X to Y" -> grab(X), put(X, Y)."""
+
+ESCORT_VERBS = frozenset({"take", "bring", "escort", "guide", "walk", "lead", "accompany", "show", "direct", "help",
+                          "usher", "conduct"})
+"""Verbs that take a person somewhere: "escort the visitor to the elevator" -> moveTo(visitor), moveTo(elevator)."""
+
+NARRATIVE_DELIVERY_VERBS = frozenset({"deliver", "bring", "take", "give", "pass", "relay", "convey", "send", "read"})
+"""Verbs that deliver a narrative to a person: "deliver the message to the person" -> tell(message)."""
+
+DESTINATION_PREPOSITIONS = frozenset({"to", "into", "onto", "inside", "toward", "towards"})
+"""Prepositions before the destination of a delivery or an escort."""
+
+LOCATIVE_PREPOSITIONS = frozenset({"to", "into", "onto", "in", "inside", "on", "at", "from", "through", "toward",
+                                   "towards", "near", "around", "by", "past", "across", "along", "outside", "behind"})
+"""Prepositions before a place: an unknown word after one is reported as a place."""
+
+PRONOUN_AGREEMENT = MappingProxyType({"it": "thing", "them": "any", "her": "person", "him": "person"})
+"""Pronouns resolved to an earlier entity, and what they agree with: ``thing`` is a singular non-person,
+``person`` an entity of category person, ``any`` either."""
+
+CLOSED_WORDS = (NOT_VERBS | PARTICLES | PRONOUNS | AUXILIARIES | FRAME_VERBS | CATEGORY_NOUNS | COMMAND_CUES
+                | frozenset(COUNT_WORDS) | COUNT_NOUNS | {"not", "never", "without", "only", "also", "ever", "even",
+                "till", "except", "excluding", "than", "other", "apart", "instead", "there", "here", "every", "each",
+                "all", "any", "some", "very", "more", "less", "least", "most", "same", "next", "last", "first",
+                "second", "third", "one", "both", "either", "neither", "nor", "or", "but", "and", "whether", "how",
+                "why", "go", "going", "on", "back", "away", "clear", "like", "yourself", "sure", "well", "shortly",
+                "soon", "later", "until", "around", "towards", "toward", "upon", "within", "per", "via", "s"})
+"""Words never reported as unused: grammar, fillers, frames, pronouns, counts and category nouns."""

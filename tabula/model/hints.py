@@ -12,7 +12,10 @@ from pydantic import Field, ValidationInfo, model_validator
 
 from tabula.model.domain import Domain, Frozen
 
-__all__ = ["Hole", "Speech", "Argument", "ActionCall", "CommandHint", "Constraint", "UnusedWord", "Clause", "Hints"]
+__all__ = [
+    "Hole", "Speech", "Argument", "ActionCall", "CommandHint", "Constraint", "UnusedWord", "UNUSED_REASONS",
+    "ENDING_OPENERS", "Clause", "Hints",
+]
 
 
 class Hole(Frozen):
@@ -93,14 +96,28 @@ class Constraint(Frozen):
     """Something the person said must hold on every run, whatever the sketch says.
 
     ``kind`` is ``avoid`` (never be at any of ``places``), ``order`` (never at ``places[1]`` before
-    having been at ``places[0]``) or ``patrol`` (keep coming back to each of ``places``). ``text`` holds
-    the words it came from. :attr:`property` is the same as a property of ``docs/verify.md``; avoid and
-    order are safety constraints (synthesis treats them as hard), patrol is a liveness one (verified).
+    having been at ``places[0]``), ``patrol`` (keep coming back to each of ``places``) or ``forbid``
+    (never do ``action``: "don't pick up the toy"; its holes match any argument). ``text`` holds the
+    words it came from. :attr:`property` is the same as a property of ``docs/verify.md``; avoid, order
+    and forbid are safety constraints (synthesis treats them as hard), patrol is a liveness one (verified).
     """
 
-    kind: Literal["avoid", "order", "patrol"]
-    places: tuple[str, ...] = Field(min_length=1)
+    kind: Literal["avoid", "order", "patrol", "forbid"]
+    places: tuple[str, ...] = ()
     text: str = ""
+    action: ActionCall | None = None
+
+    @model_validator(mode="after")
+    def _shape(self) -> "Constraint":
+        """avoid and patrol name places, order exactly two, forbid an action (and no places)."""
+        if self.kind == "forbid":
+            if self.action is None or self.places:
+                raise ValueError("a forbid constraint names an action and no places")
+        elif not self.places or self.action is not None:
+            raise ValueError(f"an {self.kind} constraint names places and no action")
+        elif self.kind == "order" and len(self.places) != 2:
+            raise ValueError("an order constraint names exactly two places: first, then")
+        return self
 
     @property
     def is_safety(self) -> bool:
@@ -114,26 +131,80 @@ class Constraint(Frozen):
         if self.kind == "order":
             first, then = self.places[0], self.places[1]
             return f"(!at({then}) until at({first})) | always !at({then})"
+        if self.kind == "forbid":
+            return f"always !{_atom(self.action)}"  # type: ignore[arg-type]
         return " & ".join(f"always eventually at({p})" for p in self.places)
+
+    def as_json(self, domain: Domain) -> dict:
+        """``{"kind", "places", "text", "property"}`` (and ``"action"`` for forbid)."""
+        data: dict[str, Any] = {"kind": self.kind, "places": list(self.places), "text": self.text, "property": self.property}
+        if self.action is not None:
+            data["action"] = self.action.as_json(domain)
+        return data
+
+
+def _atom(call: ActionCall) -> str:
+    """An action as a property atom: ``grab(toy)``, ``put(_, chest)``, ``say("hello")`` (``grab`` alone: no args)."""
+    if not call.args:
+        return call.action
+
+    def show(a: Argument) -> str:
+        if isinstance(a, Hole):
+            return "_"
+        if isinstance(a, Speech):
+            text = a.text.replace('"', "")  # the property language has no escapes: quotes inside speech are dropped
+            return f'"{text}"'
+        return a
+
+    return f"{call.action}({', '.join(show(a) for a in call.args)})"
+
+
+UNUSED_REASONS = {
+    "verb": "matched no action",
+    "object": "is no object of the world or the catalog",
+    "place": "is no place of the world or the catalog",
+    "word": "was not used",
+}
+"""What an unused word of each kind means, unless the word carries its own ``reason``."""
 
 
 class UnusedWord(Frozen):
     """A content word that ended up in no command, argument, trigger or constraint (never silent).
 
-    ``kind`` says what the parser took it for; ``suggestions`` are world or catalog names it may have
-    meant ("printot" -> printout), best first.
+    ``kind`` says what the parser took it for; ``suggestions`` are world or catalog names (or, for a
+    verb, lemmas) it may have meant ("printot" -> printout), best first. ``reason`` replaces the
+    kind's usual explanation (:data:`UNUSED_REASONS`) when the word was left out for another reason
+    ("negated, and names no action").
     """
 
     word: str
     kind: Literal["verb", "object", "place", "word"] = "word"
     suggestions: tuple[str, ...] = ()
+    reason: str = ""
+
+    def describe(self) -> str:
+        """``'printot' is no object of the world or the catalog (did you mean printout?)``."""
+        text = f"{self.word!r} {self.reason or UNUSED_REASONS[self.kind]}"
+        if self.suggestions:
+            text += f" (did you mean {', '.join(self.suggestions)}?)"
+        return text
+
+    def as_json(self) -> dict:
+        return {"word": self.word, "kind": self.kind, "suggestions": list(self.suggestions),
+                **({"reason": self.reason} if self.reason else {})}
+
+
+ENDING_OPENERS = frozenset({"until", "unless"})
+"""Openers whose event ends or cancels a behaviour rather than starting one: never the branch condition."""
 
 
 class Clause(Frozen):
     """One clause of an utterance and what it contributes.
 
-    ``opener`` is the word that opens an event clause (``when``, ``whenever``, ``if``, ``once``,
-    ``as soon as``, ``after``, ``before``, ``until``, ``unless``): it decides what the trigger means.
+    ``opener`` is the word (or words) that opens an event clause, lower case: ``when``, ``whenever``,
+    ``if``, ``once``, ``as soon as``, ``as long as``, ``after``, ``before``, ``until``, ``unless``.
+    It decides what the trigger means: ``until`` ends the behaviour of the other clauses, ``unless``
+    negates its condition, ``whenever`` re-arms (docs/language.md, "Event words").
     """
 
     text: str
@@ -144,6 +215,22 @@ class Clause(Frozen):
     opener: str | None = None
     constraints: tuple[Constraint, ...] = ()
     unused: tuple[UnusedWord, ...] = ()
+
+    def as_json(self, domain: Domain) -> dict:
+        """The clause in the documented JSON form (docs/language.md, "JSON")."""
+        data: dict[str, Any] = {
+            "text": self.text,
+            "kind": self.kind,
+            "commands": [{"alternatives": [a.as_json(domain) for a in h.alternatives]} for h in self.commands],
+            "detached": list(self.detached),
+        }
+        if self.kind == "event":
+            data["opener"] = self.opener
+        if self.trigger is not None:
+            data["trigger"] = self.trigger.as_json(domain)
+        data["constraints"] = [c.as_json(domain) for c in self.constraints]
+        data["unused"] = [w.as_json() for w in self.unused]
+        return data
 
 
 class Hints(Frozen):
@@ -173,23 +260,18 @@ class Hints(Frozen):
 
     @property
     def trigger(self) -> ActionCall | None:
-        """The trigger of the first event clause that has one: the recording's branch condition."""
+        """The trigger of the first event clause that has one, ``until`` and ``unless`` clauses skipped:
+        the recording's branch condition (an ``until`` event ends a behaviour, it does not start one)."""
         for clause in self.clauses:
-            if clause.kind == "event" and clause.trigger is not None:
+            if clause.kind == "event" and clause.trigger is not None and clause.opener not in ENDING_OPENERS:
                 return clause.trigger
         return None
 
+    @property
+    def events(self) -> tuple[tuple[str | None, ActionCall], ...]:
+        """``(opener, trigger)`` of every event clause with a trigger, in utterance order (until/unless included)."""
+        return tuple((c.opener, c.trigger) for c in self.clauses if c.kind == "event" and c.trigger is not None)
+
     def as_json(self, domain: Domain) -> dict:
         """The documented JSON form printed by ``tabula parse --format json``."""
-        return {
-            "clauses": [
-                {
-                    "text": c.text,
-                    "kind": c.kind,
-                    "commands": [{"alternatives": [a.as_json(domain) for a in h.alternatives]} for h in c.commands],
-                    "detached": list(c.detached),
-                    **({"trigger": c.trigger.as_json(domain)} if c.trigger else {}),
-                }
-                for c in self.clauses
-            ]
-        }
+        return {"clauses": [c.as_json(domain) for c in self.clauses]}

@@ -1,0 +1,435 @@
+"""One command verb -> its commands, constraints and reports (docs/language.md).
+
+The readings are tried in this order; the first that applies wins:
+
+1. **avoid** — *avoid X*, *stay away from X*, *keep out of X*...: an avoid constraint on the places X.
+2. **patrol** — *patrol X*, *keep checking X*, *keep an eye on X*, *repeatedly visit X*: one move to each
+   place X and a patrol constraint on them.
+3. **role** — delivery, escort, narrative delivery (:mod:`tabula.language.roles`).
+4. **plain** — the actions the verb names, filled from the span (greetings get their fixed text),
+   repeated for coordinated entities (*and*: one more command each, *or*: one more alternative each).
+
+Then excluded entities (*but not X*) become avoid or forbid constraints, a count repeats the commands,
+a command whose object is an unknown word is dropped (never filled with something else: the word is
+reported), and a negated verb turns its commands into constraints: moves into an avoid constraint
+on their places, other actions into forbid constraints; it leaves no command.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Sequence
+
+from tabula.model.domain import Domain
+from tabula.model.hints import ActionCall, CommandHint, Constraint, Hole, UnusedWord
+from tabula.language.clauses import Part, SentenceReader, Verb
+from tabula.language.counts import find_count
+from tabula.language.entities import EntityMatch
+from tabula.language.filling import Filled, best_filled, substitute
+from tabula.language.lexicon import Lexicon
+from tabula.language.pronouns import Pronouns
+from tabula.language.questions import direct_speech
+from tabula.language.roles import RoleReading, Roles, speech_actions
+from tabula.language.spans import DETERMINERS, SpanEntity, lead_index, span_roles
+from tabula.language.tokens import span_text
+from tabula.language.words import (
+    ASPECT_VERBS, AVOID_PHRASES, CHECK_VERBS, CLOSED_WORDS, DELIVERY_VERBS, DESTINATION_PREPOSITIONS, EDGE_WORDS,
+    ESCORT_VERBS, GREETINGS, LOCATIVE_PREPOSITIONS, MAX_REPEAT, NARRATIVE_DELIVERY_VERBS, NEGATION_CANCELLERS,
+    NEGATION_GAP, PATROL_ADVERBS, PATROL_PHRASES, PATROL_VERBS, PRONOUN_AGREEMENT, SAY_VERBS,
+)
+
+__all__ = ["Reading", "VerbContext", "VerbReader"]
+
+_GIVE_VERBS = frozenset({"give", "hand", "pass", "bring"})
+_OBJECT_PREPOSITIONS = DESTINATION_PREPOSITIONS | {"in", "on"}
+
+
+@dataclass(frozen=True)
+class Reading:
+    """What one command verb contributes to its clause.
+
+    ``used`` entities are in the commands; ``quiet`` ones were taken by a constraint (never detached);
+    ``tokens`` were read (verb, particle, cue words); ``unused`` are reports made here, with their token.
+    ``moves`` / ``avoided`` are the places moved to / avoided, for order constraints (``relations``).
+    """
+
+    commands: tuple[CommandHint, ...] = ()
+    constraints: tuple[Constraint, ...] = ()
+    used: frozenset[EntityMatch] = frozenset()
+    quiet: frozenset[EntityMatch] = frozenset()
+    tokens: frozenset[int] = frozenset()
+    unused: tuple[tuple[int, UnusedWord], ...] = ()
+    moves: tuple[str, ...] = ()
+    avoided: tuple[str, ...] = ()
+    relations: tuple[tuple[str, EntityMatch], ...] = ()
+    negated: bool = False
+    rule: str = ""
+    text: str = ""
+
+
+@dataclass(frozen=True)
+class VerbContext:
+    """A command verb in its sentence: the span's entities, its pronouns and the command said before it."""
+
+    reader: SentenceReader
+    part: Part
+    verb: Verb
+    entities: tuple[EntityMatch, ...]
+    pronouns: Pronouns
+    previous: tuple[ActionCall, ...]
+
+    @property
+    def verb_tokens(self) -> frozenset[int]:
+        v = self.verb
+        return frozenset({v.index} | ({v.particle_index} if v.particle_index is not None else set()))
+
+    @property
+    def last_verb_token(self) -> int:
+        """The verb's own last token: its particle when the particle is next to it."""
+        v = self.verb
+        return v.index + 1 if v.particle_index == v.index + 1 else v.index
+
+    def text_from(self, start: int) -> str:
+        """The words from ``start`` to the end of the verb's span, without edge joiners."""
+        tokens = self.reader.tokens
+        end = self.verb.end
+        while end > start and (tokens[end - 1].kind == "punct" or tokens[end - 1].norm in EDGE_WORDS):
+            end -= 1
+        return span_text(self.reader.text, list(tokens[start:end]))
+
+
+def _unique(items: Sequence) -> tuple:
+    return tuple(dict.fromkeys(items))
+
+
+class VerbReader:
+    """Reads command verbs for one domain (see the module docstring for the order of readings)."""
+
+    def __init__(self, domain: Domain, lexicon: Lexicon) -> None:
+        self.domain = domain
+        self.lexicon = lexicon
+        self.move = domain.move_action
+        self.place_category = domain.action(domain.move_action).params[0].category
+        self.roles = Roles(domain, self._tell)
+
+    # ------------------------------------------------------------ the verb
+
+    def read(self, ctx: VerbContext) -> Reading:
+        """The reading of one command verb."""
+        roles = span_roles(ctx.reader, ctx.entities, ctx.verb.index)
+        args = [s.entity for s in roles if s.role == "argument"]
+        joined = [s for s in roles if s.role in ("and", "or")]
+        negator = self._negator(ctx)
+        everything = args + [s.entity for s in joined]
+        reading = self._avoid(ctx, everything) or (None if negator is not None else self._patrol(ctx, everything))
+        if reading is None:
+            reading = self._role(ctx, args, joined) or self._plain(ctx, args, joined)
+            reading = self._excluding(ctx, reading, [s.entity for s in roles if s.role == "excluded"])
+            reading = self._known_objects(ctx, self._counted(ctx, reading))
+            if negator is not None:
+                reading = self._negate(ctx, reading, negator)
+        relations = tuple((s.role, s.entity) for s in roles if s.role in ("before", "after", "until"))
+        return replace(reading, relations=relations, negated=negator is not None,
+                       text=reading.text or ctx.text_from(ctx.verb.index if negator is None else negator))
+
+    def _negator(self, ctx: VerbContext) -> int | None:
+        """The negator of the verb: "don't go", "never go", "I don't want you to go", "without going"."""
+        reader, j = ctx.reader, ctx.verb.index - 1
+        while j >= ctx.part.start:
+            if reader.is_negator(j):
+                return j
+            word = reader.word(j)
+            if word in NEGATION_CANCELLERS or word not in NEGATION_GAP:
+                return None
+            j -= 1
+        return None
+
+    # ------------------------------------------------------------ avoid and patrol
+
+    def _phrase_at(self, ctx: VerbContext, phrases: Sequence[tuple[str, ...]]) -> int:
+        """The length of the first of ``phrases`` standing at the verb (0: none)."""
+        reader, i = ctx.reader, ctx.verb.index
+        for phrase in phrases:
+            if tuple(reader.word(i + k) for k in range(len(phrase))) == phrase:
+                return len(phrase)
+        return 0
+
+    def _places(self, entities: Sequence[EntityMatch]) -> list[EntityMatch]:
+        return [e for e in entities if self.place_category in e.categories]
+
+    def _avoid(self, ctx: VerbContext, entities: list[EntityMatch]) -> Reading | None:
+        """*avoid / stay away from / keep out of* the places: an avoid constraint."""
+        length = self._phrase_at(ctx, AVOID_PHRASES)
+        places = self._places(entities)
+        if not length or not places:
+            return None
+        names = _unique(e.name for e in places)
+        text = ctx.text_from(ctx.verb.index)
+        return Reading(constraints=(Constraint(kind="avoid", places=names, text=text),), quiet=frozenset(places),
+                       tokens=frozenset(range(ctx.verb.index, ctx.verb.index + length)), avoided=names, rule="avoid",
+                       text=text)
+
+    def _patrol_cue(self, ctx: VerbContext) -> tuple[int, ...]:
+        """The words that make the verb a patrol, or ()."""
+        reader, v = ctx.reader, ctx.verb
+        length = self._phrase_at(ctx, PATROL_PHRASES)
+        if length:
+            return tuple(range(v.index, v.index + length))
+        if v.base in PATROL_VERBS:
+            return (v.index,)
+        before = v.index - 1 - (reader.word(v.index - 1) == "on")
+        gerund = (reader.word(v.index) or "").endswith("ing")
+        if gerund and reader.verb_at(before) in ASPECT_VERBS and before >= ctx.part.start:
+            return (before, v.index)
+        moving = v.base in CHECK_VERBS or self.move in self.lexicon.actions(v.base or "", v.particle, "command")
+        adverbs = tuple(k for k in range(max(ctx.part.start, v.index - 1), v.end) if reader.word(k) in PATROL_ADVERBS)
+        return adverbs + (v.index,) if adverbs and moving else ()
+
+    def _patrol(self, ctx: VerbContext, entities: list[EntityMatch]) -> Reading | None:
+        """A patrol: one move to each place, and a patrol constraint on them all."""
+        cue = self._patrol_cue(ctx)
+        places = self._places(entities)
+        if not cue or not places:
+            return None
+        names = _unique(e.name for e in places)
+        hints = tuple(CommandHint(alternatives=(ActionCall(action=self.move, args=(n,)),)) for n in names)
+        text = ctx.text_from(min(cue))
+        return Reading(commands=hints, constraints=(Constraint(kind="patrol", places=names, text=text),),
+                       used=frozenset(places), tokens=frozenset(cue) | ctx.verb_tokens, moves=names, rule="patrol",
+                       text=text)
+
+    # ------------------------------------------------------------ roles
+
+    def _tell(self, entities: list[EntityMatch]) -> tuple[tuple[ActionCall, ...], tuple[EntityMatch, ...]]:
+        """The filled alternatives of *tell* for ``entities`` (narrative delivery)."""
+        filled = best_filled(self.domain, self.lexicon.actions("tell", None, "command"), entities, None)
+        return tuple(f.call for f in filled), _unique(e for f in filled for e in f.used)
+
+    def _direct(self, ctx: VerbContext, args: list[EntityMatch]) -> list[EntityMatch]:
+        """The verb's direct objects: entities right after it (or after each other), or a resolved pronoun."""
+        out: list[EntityMatch] = []
+        last = ctx.last_verb_token
+        for e in args:
+            if lead_index(ctx.reader, e.start, ctx.verb.index) != last:
+                break
+            out.append(e)
+            last = e.end - 1
+        word = ctx.reader.word(ctx.last_verb_token + 1)
+        if not out and word in PRONOUN_AGREEMENT:
+            grab = self.roles.carry.grab
+            for category in ((grab.params[0].category,) if grab else ()) + ("person", "narrative"):
+                found = ctx.pronouns.resolve(category, at=ctx.last_verb_token + 1)
+                if found is not None:
+                    return [found]
+        return out
+
+    def _destination(self, ctx: VerbContext, args: list[EntityMatch], direct: list[EntityMatch]) -> EntityMatch | None:
+        """The first entity after *to / into / onto / inside / toward(s)* that is no direct object."""
+        for e in args:
+            i = lead_index(ctx.reader, e.start, ctx.verb.index, frozenset({"back"}))
+            if e not in direct and ctx.reader.word(i) in DESTINATION_PREPOSITIONS:
+                return e
+        return None
+
+    def _role(self, ctx: VerbContext, args: list[EntityMatch], joined: list[SpanEntity]) -> Reading | None:
+        """A delivery, an escort or a narrative delivery, when the verb and the categories call for one."""
+        v = ctx.verb
+        phrase = f"{v.base} {v.particle}" if v.particle else (v.base or "")
+        if not ({phrase, v.base} & (DELIVERY_VERBS | ESCORT_VERBS | NARRATIVE_DELIVERY_VERBS)):
+            return None
+        direct = self._direct(ctx, args)
+        to = self._destination(ctx, args, direct)
+        if len(direct) == 2 and to is None and v.base in _GIVE_VERBS and "person" in direct[0].categories:
+            to, direct = direct[0], direct[1:]
+        if not direct or to is None:
+            return None
+        found = self._role_of(ctx, phrase, direct[0], to, joined)
+        if found is None:
+            return None
+        return Reading(commands=found.hints, used=frozenset(found.used), tokens=ctx.verb_tokens, rule=found.rule,
+                       moves=(to.name,) if found.rule == "escort" else ())
+
+    def _role_of(self, ctx: VerbContext, phrase: str, item: EntityMatch, to: EntityMatch,
+                 joined: list[SpanEntity]) -> RoleReading | None:
+        """The first role rule that fits the verb and the categories of its object."""
+        base = ctx.verb.base or ""
+        if {phrase, base} & DELIVERY_VERBS:
+            found = self.roles.delivery(item, to, ctx.previous)
+            if found is not None:
+                for other in (s.entity for s in joined if s.role == "and" and s.entity.start < to.start):
+                    more = self.roles.delivery(other, to, ())
+                    if more is not None:
+                        found = RoleReading(found.hints + more.hints, found.used + (other,), found.rule)
+                return found
+        if base in ESCORT_VERBS:
+            found = self.roles.escort(item, to)
+            if found is not None:
+                return found
+        return self.roles.narrative(item, to) if base in NARRATIVE_DELIVERY_VERBS else None
+
+    # ------------------------------------------------------------ plain commands
+
+    def command_actions(self, verb: Verb) -> tuple[str, ...]:
+        """The actions a command verb names; a say-verb keeps only those that take speech, if any do."""
+        actions = self.lexicon.actions(verb.base or "", verb.particle, "command")
+        if verb.base in SAY_VERBS:
+            return speech_actions(self.domain, actions) or actions
+        return actions
+
+    def _speech(self, ctx: VerbContext) -> str | None:
+        """The verb's speech; reported questions and requests made direct ("ask them if ..." -> "Do you ...?")."""
+        speech = ctx.verb.speech
+        if speech is None:
+            return None
+        if ctx.reader.tokens[speech.start].kind == "quote":
+            return speech.text
+        return direct_speech(ctx.verb.base or "", speech.text, self.lexicon.base_form)
+
+    def _plain(self, ctx: VerbContext, args: list[EntityMatch], joined: list[SpanEntity]) -> Reading:
+        """The actions the verb names, filled, and repeated for coordinated entities."""
+        speech = self._speech(ctx)
+        greeting = GREETINGS.get(ctx.verb.base or "") if speech is None else None
+        if greeting is not None:
+            said = speech_actions(self.domain, self.lexicon.actions("say", None, "command"))
+            found = self.roles.greeting(said, greeting)
+            if found is not None:
+                return Reading(commands=found.hints, tokens=ctx.verb_tokens, rule="greeting")
+        filled = best_filled(self.domain, self.command_actions(ctx.verb), args, speech, ctx.pronouns)
+        if not filled:
+            return Reading()
+        hints, used = self._coordinated(filled, joined)
+        return Reading(commands=hints, used=frozenset(used), tokens=ctx.verb_tokens, moves=self._moves(hints))
+
+    def _coordinated(self, filled: list[Filled], joined: list[SpanEntity]) -> tuple[tuple[CommandHint, ...], set]:
+        """One more command per *and*-coordinated entity, one more alternative per *or*-coordinated one."""
+        hints = [CommandHint(alternatives=tuple(f.call for f in filled))]
+        used = {e for f in filled for e in f.used}
+        for s in joined:
+            calls = _unique(c for c in (substitute(self.domain, f, s.entity) for f in filled) if c is not None)
+            if not calls:
+                continue
+            if s.role == "or":
+                hints[-1] = CommandHint(alternatives=_unique(hints[-1].alternatives + calls))
+            else:
+                hints.append(CommandHint(alternatives=calls))
+            used.add(s.entity)
+        return tuple(hints), used
+
+    def _moves(self, hints: Sequence[CommandHint]) -> tuple[str, ...]:
+        """The places of the commands that are moves to a named place."""
+        return _unique(a.args[0] for h in hints for a in h.alternatives
+                       if a.action == self.move and a.args and isinstance(a.args[0], str))
+
+    # ------------------------------------------------------------ exclusions, counts, unknown objects
+
+    def _excluding(self, ctx: VerbContext, reading: Reading, excluded: list[EntityMatch]) -> Reading:
+        """*but not X*: X avoided (a move) or its action forbidden; reported when nothing takes it."""
+        if not excluded:
+            return reading
+        base = reading.commands[0].alternatives if reading.commands else ()
+        avoid, forbid, reports = [], [], []
+        for e in excluded:
+            moving = any(a.action == self.move for a in base) and self.place_category in e.categories
+            calls = [] if moving else [c for c in (self._swap(a, e) for a in base) if c is not None]
+            if moving:
+                avoid.append(e.name)
+            elif calls:
+                forbid.extend(calls)
+            else:
+                reports.append((e.start, UnusedWord(word=e.name, kind="object", reason="is excluded, but no action takes it")))
+        text = ctx.text_from(ctx.verb.index)
+        constraints = ([Constraint(kind="avoid", places=_unique(avoid), text=text)] if avoid else []) + [
+            Constraint(kind="forbid", action=c, text=text) for c in _unique(forbid)]
+        return replace(reading, constraints=reading.constraints + tuple(constraints), avoided=_unique(avoid),
+                       quiet=reading.quiet | frozenset(excluded), unused=reading.unused + tuple(reports))
+
+    def _swap(self, call: ActionCall, entity: EntityMatch) -> ActionCall | None:
+        """``call`` with its first argument of ``entity``'s categories replaced by it."""
+        schema = self.domain.action(call.action)
+        for n, param in enumerate(schema.params):
+            if not param.is_speech and param.category in entity.categories:
+                return call.model_copy(update={"args": call.args[:n] + (entity.name,) + call.args[n + 1:]})
+        return None
+
+    def _counted(self, ctx: VerbContext, reading: Reading) -> Reading:
+        """The commands repeated by a count after them ("twice", "three times")."""
+        speech = ctx.verb.speech
+        count = find_count(ctx.reader, speech.end if speech else ctx.verb.index + 1, ctx.verb.end)
+        if count is None or not reading.commands:
+            return reading
+        tokens = reading.tokens | frozenset(range(count.start, count.end))
+        if count.times > MAX_REPEAT or count.times < 1:
+            word = " ".join(ctx.reader.word(k) or "" for k in range(count.start, count.end))
+            report = UnusedWord(word=word, kind="word", reason=f"is not between 1 and {MAX_REPEAT} repetitions: done once")
+            return replace(reading, tokens=tokens, unused=reading.unused + ((count.start, report),))
+        return replace(reading, commands=reading.commands * count.times, tokens=tokens)
+
+    def _unknown_objects(self, ctx: VerbContext) -> list[tuple[int, str]]:
+        """(head token, kind) of noun phrases of unknown words where an argument would stand."""
+        reader, entity_starts = ctx.reader, {e.start for e in ctx.entities}
+        spoken = ctx.verb.speech
+        starts = [ctx.last_verb_token + 1] + [k + 1 for k in range(ctx.verb.index + 1, ctx.verb.end)
+                                             if reader.word(k) in _OBJECT_PREPOSITIONS]
+        found = []
+        for s in starts:
+            k = s
+            while reader.word(k) in DETERMINERS:
+                k += 1
+            run = []
+            while k < ctx.verb.end and not (spoken and spoken.start <= k < spoken.end) and self._content(ctx, k):
+                run.append(k)
+                k += 1
+            if run and k not in entity_starts:
+                before = reader.word(lead_index(reader, run[0], ctx.verb.index))
+                found.append((run[-1], "place" if before in LOCATIVE_PREPOSITIONS else "object"))
+        return found
+
+    def _content(self, ctx: VerbContext, k: int) -> bool:
+        """True for a word that is no entity, no grammar word and not inside the verb's own tokens."""
+        word = ctx.reader.word(k)
+        return (word is not None and word not in CLOSED_WORDS and not word.isdigit()
+                and not any(e.start <= k < e.end for e in ctx.entities) and k not in ctx.verb_tokens)
+
+    def _known_objects(self, ctx: VerbContext, reading: Reading) -> Reading:
+        """A command with a hole where an unknown word stands is dropped, the word reported."""
+        holes = any(isinstance(a, Hole) for h in reading.commands for c in h.alternatives if c.action != self.move
+                    for a in c.args)
+        unknown = self._unknown_objects(ctx) if holes and reading.rule != "greeting" else []
+        if not unknown:
+            return reading
+        said = ctx.reader.word(ctx.verb.index) or ""
+        said += f" {ctx.verb.particle}" if ctx.verb.particle else ""
+        reports = tuple((k, UnusedWord(word=ctx.reader.word(k) or "", kind=kind,  # type: ignore[arg-type]
+                                       reason=f"is no {kind} of the world or the catalog: {said!r} was not done"))
+                        for k, kind in unknown)
+        return replace(reading, commands=(), used=frozenset(), moves=(), unused=reading.unused + reports)
+
+    # ------------------------------------------------------------ negation
+
+    def _negate(self, ctx: VerbContext, reading: Reading, negator: int) -> Reading:
+        """A negated verb: moves -> an avoid constraint, other actions -> forbid constraints, no command."""
+        text = ctx.text_from(negator)
+        hints = reading.commands[-1:] if reading.rule in ("delivery", "escort") else reading.commands
+        calls = _unique(a for h in hints for a in h.alternatives)
+        avoid = _unique(a.args[0] for a in calls if a.action == self.move and isinstance(a.args[0], str))
+        forbid = [a for a in calls if a.action != self.move]
+        constraints = ([Constraint(kind="avoid", places=avoid, text=text)] if avoid else []) + [
+            Constraint(kind="forbid", action=a, text=text) for a in forbid]
+        tokens = reading.tokens | {negator}
+        if not constraints:
+            return self._negated_nothing(ctx, reading, tokens)
+        return Reading(constraints=reading.constraints + tuple(constraints), quiet=reading.used | reading.quiet,
+                       tokens=frozenset(tokens), avoided=avoid, unused=reading.unused, rule=reading.rule, text=text)
+
+    def _negated_nothing(self, ctx: VerbContext, reading: Reading, tokens: frozenset[int]) -> Reading:
+        """A negated verb that names nothing to avoid or forbid: the verb and its entities reported."""
+        v, reader = ctx.verb, ctx.reader
+        serial = v.end == v.index + 1 and reader.verb_at(v.index + 1) is not None  # "don't go grab it"
+        reports: list[tuple[int, UnusedWord]] = list(reading.unused)
+        word = reader.word(v.index) or ""
+        if not serial and word not in CLOSED_WORDS:
+            reports.append((v.index, UnusedWord(word=word, kind="verb", reason="is negated, and names nothing to avoid")))
+        for e in ctx.entities:
+            if e not in reading.quiet:
+                reports.append((e.start, UnusedWord(word=e.name, kind="object", reason="is in a negated phrase that names no action")))
+        return Reading(tokens=frozenset(tokens | {v.index}), quiet=frozenset(ctx.entities), unused=tuple(reports))

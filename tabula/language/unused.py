@@ -1,0 +1,133 @@
+"""Words nothing used, with suggestions (docs/language.md, "Unused words").
+
+After a clause is read, every word token of it that is in no command, argument, trigger, constraint or
+speech, is no grammar word (:data:`~tabula.language.words.CLOSED_WORDS`) and was not reported already
+becomes an :class:`~tabula.model.hints.UnusedWord`:
+
+* a verb that headed a command but named no action -> ``verb`` (suggestions: close command lemmas);
+* the last word of a run of such words that ends a noun phrase -> ``place`` after a locative preposition
+  (*to, in, at, from, through...*), else ``object`` (suggestions: close world and catalog names);
+* any other such word (a modifier: "the *cold* groceries") -> ``word``.
+
+Suggestions are at most three names: first those with a word of the same stem ("aisle" -> aisle_1),
+then ``difflib``'s close matches ("printot" -> printout), in catalog-then-world order.
+"""
+
+from __future__ import annotations
+
+import difflib
+from typing import Callable, Iterable, Sequence
+
+from tabula.model.hints import UnusedWord
+from tabula.language.clauses import Part, SentenceReader
+from tabula.language.spans import DETERMINERS
+from tabula.language.words import ASPECT_VERBS, CLOSED_WORDS, LOCATIVE_PREPOSITIONS
+
+__all__ = ["Suggester", "unused_words", "MAX_SUGGESTIONS"]
+
+MAX_SUGGESTIONS = 3
+"""At most this many suggestions per word."""
+
+_NAME_CUTOFF = 0.6
+_VERB_CUTOFF = 0.8
+
+
+class Suggester:
+    """Close names for unknown nouns and close lemmas for unknown verbs, in a fixed order."""
+
+    def __init__(self, names: Sequence[tuple[str, tuple[str, ...]]], lemmas: Iterable[str], key: Callable[[str], str]) -> None:
+        self._names = list(dict.fromkeys(n for n, _ in names))
+        self._words = {n: ws for n, ws in names}
+        self._spelled = {" ".join(ws): n for n, ws in reversed(names)}
+        self._lemmas = sorted(set(lemmas))
+        self._key = key
+
+    def knows(self, word: str) -> bool:
+        """True for a name of the world or the catalog."""
+        return word in self._words
+
+    def names_for(self, word: str) -> tuple[str, ...]:
+        """World and catalog names a noun may have meant: same stem as a name's word, then close spelling."""
+        key = self._key(word)
+        same = [n for n in self._names if key in {self._key(w) for w in self._words[n]}]
+        close = difflib.get_close_matches(word.lower(), list(self._spelled), n=MAX_SUGGESTIONS, cutoff=_NAME_CUTOFF)
+        return tuple(dict.fromkeys(same + [self._spelled[c] for c in close]))[:MAX_SUGGESTIONS]
+
+    def lemmas_for(self, word: str) -> tuple[str, ...]:
+        """Command lemmas a verb may have meant (a typo: "grabb" -> grab)."""
+        lemmas = [lemma for lemma in self._lemmas if lemma != word]
+        return tuple(difflib.get_close_matches(word, lemmas, n=MAX_SUGGESTIONS, cutoff=_VERB_CUTOFF))
+
+
+def _is_content(reader: SentenceReader, k: int) -> bool:
+    """A word token that is no grammar word, number or part of a contraction."""
+    word = reader.word(k)
+    return word is not None and word not in CLOSED_WORDS and not word.isdigit() and len(word) > 1
+
+
+def _frame(reader: SentenceReader, k: int) -> bool:
+    """An aspect verb with a gerund after it: "keep (on) checking"."""
+    if reader.verb_at(k) not in ASPECT_VERBS:
+        return False
+    nxt = k + 1 + (reader.word(k + 1) == "on")
+    return (reader.word(nxt) or "").endswith("ing")
+
+
+def _kind(reader: SentenceReader, run: list[int], entity_starts: set[int]) -> list[str]:
+    """The kind of each word of a run: modifiers are words, the last word of a noun phrase an object or place."""
+    after = run[-1] + 1
+    if after in entity_starts:
+        return ["word"] * len(run)
+    k = run[0] - 1
+    while reader.word(k) in DETERMINERS:
+        k -= 1
+    last = "place" if reader.word(k) in LOCATIVE_PREPOSITIONS else "object"
+    return ["word"] * (len(run) - 1) + [last]
+
+
+def _runs(indices: list[int]) -> list[list[int]]:
+    """Consecutive indices grouped."""
+    runs: list[list[int]] = []
+    for k in indices:
+        if runs and runs[-1][-1] == k - 1:
+            runs[-1].append(k)
+        else:
+            runs.append([k])
+    return runs
+
+
+def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: dict[int, str],
+                 reported: Sequence[tuple[int, UnusedWord]], suggest: Suggester) -> tuple[UnusedWord, ...]:
+    """The unused words of one clause in token order: ``reported`` ones plus every uncovered content word.
+
+    ``heads`` maps the token of each verb that named nothing to the verb as said ("turn off").
+    """
+    found: list[tuple[int, UnusedWord]] = list(reported)
+    skip = covered | {k for k, _ in reported}
+    entity_starts = {e.start for e in reader.entities}
+    loose = []
+    for k in range(part.start, part.end):
+        if k in skip or not _is_content(reader, k) or _frame(reader, k):
+            continue
+        if k in heads:
+            found.append((k, UnusedWord(word=heads[k], kind="verb", suggestions=suggest.lemmas_for(heads[k]))))
+        else:
+            loose.append(k)
+    for run in _runs(loose):
+        for k, kind in zip(run, _kind(reader, run, entity_starts)):
+            word = reader.word(k) or ""
+            found.append((k, UnusedWord(word=word, kind=kind, suggestions=suggest.names_for(word))))  # type: ignore[arg-type]
+    return tuple(_with_suggestions(w, suggest) for _, w in sorted(found, key=lambda f: f[0]))
+
+
+def _with_suggestions(word: UnusedWord, suggest: Suggester) -> UnusedWord:
+    """A reported word given its suggestions when it has none yet."""
+    if word.suggestions or suggest.knows(word.word):
+        return word
+    if word.kind == "verb":
+        more = suggest.lemmas_for(word.word)
+    elif word.kind in ("object", "place"):
+        more = suggest.names_for(word.word)
+    else:
+        return word
+    return word.model_copy(update={"suggestions": more}) if more else word
