@@ -68,3 +68,24 @@ def clause_form(clause: Clause) -> dict:
 def hints_form(hints: Hints) -> list[dict]:
     """Every clause in :func:`clause_form`."""
     return [clause_form(c) for c in hints.clauses]
+
+
+def clause_line(clause: Clause) -> str:
+    """One clause on one line: ``kind[:opener] <trigger> cmd; alt | alt [detached] {property} ?word:kind>s1,s2``."""
+    text = clause.kind + (f":{clause.opener}" if clause.opener else "")
+    if clause.trigger is not None:
+        text += f" <{clause.trigger.describe()}>"
+    if clause.commands:
+        text += " " + "; ".join(" | ".join(a.describe() for a in h.alternatives) for h in clause.commands)
+    if clause.detached:
+        text += f" [{', '.join(clause.detached)}]"
+    for c in clause.constraints:
+        text += f" {{{c.property}}}"
+    for w in clause.unused:
+        text += f" ?{w.word}:{w.kind}" + (f">{','.join(w.suggestions)}" if w.suggestions else "")
+    return text
+
+
+def line(hints: Hints) -> str:
+    """Every clause in :func:`clause_line`, joined by `` / `` (the corpus form)."""
+    return " / ".join(clause_line(c) for c in hints.clauses)

@@ -25,6 +25,7 @@ from tabula.language.lexicon import Lexicon
 from tabula.language.tokens import Token, span_text
 from tabula.language.words import (
     ADDRESS_VERBS,
+    AVOID_PHRASES,
     ADDRESSEES,
     AUXILIARIES,
     BLOCKS_VERB,
@@ -199,10 +200,18 @@ class SentenceReader:
         return 1 if self.word(i) in SUBORDINATORS else 0
 
     def _asked(self, i: int) -> bool:
-        """ "say when you are ready", "ask (them) if ...": what is said, not a condition."""
+        """ "say when you are ready", "ask (them / the visitor) if ...": what is said, not a condition."""
         if self.verb_at(i - 1) in SAY_VERBS:
             return True
-        return self.word(i) in _ASK_CLAUSE and self.word(i - 1) in ADDRESSEES and self.verb_at(i - 2) == "ask"
+        if self.word(i) not in _ASK_CLAUSE:
+            return False
+        if self.word(i - 1) in ADDRESSEES:
+            return self.verb_at(i - 2) == "ask"
+        person = self._entity_at.get(i - 1)
+        if person is None or person.end != i or "person" not in person.categories:
+            return False
+        j = person.start - 1 - (self.word(person.start - 1) in ("the", "a", "this", "that"))
+        return self.verb_at(j) == "ask"
 
     # ------------------------------------------------------------ parts
 
@@ -281,9 +290,16 @@ class SentenceReader:
 
     def _heads_command(self, k: int, verb: str, after_head: bool, end: int) -> bool:
         """Whether the verb at ``k`` heads a command of its own (a negated verb always does)."""
-        if not after_head or self._joined(k) or self.negator_before(k) is not None:
+        if not after_head or self._joined(k) or self.negator_before(k) is not None or self.avoid_at(k):
             return True
         return bool(self._lex.actions(verb, self._adjacent_particle(k, verb, end), "command"))
+
+    def avoid_at(self, k: int) -> int:
+        """The length of an avoid phrase ("avoid", "stay away from") starting at ``k`` (0: none)."""
+        for phrase in AVOID_PHRASES:
+            if tuple(self.word(k + n) for n in range(len(phrase))) == phrase:
+                return len(phrase)
+        return 0
 
     def negator_before(self, k: int) -> int | None:
         """The negator right before the verb at ``k`` ("don't go", "do not ever go", "without going")."""
@@ -370,7 +386,9 @@ class SentenceReader:
         return None
 
     def _narrative(self, s: int, end: int) -> bool:
-        """True when 'tell <person>' is followed by a narrative, not by speech."""
+        """True when 'tell <person>' is followed by a narrative, not by speech ("to" and a verb: a request)."""
+        if self.word(s) == "to" and self.verb_at(s + 1):
+            return False
         if any(self.word(k) in NARRATIVE_CUES for k in (s, s + 1) if k < end):
             return True
         return any(s <= e.start < end for e in self.entities)

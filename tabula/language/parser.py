@@ -9,12 +9,13 @@ takes are detached; entities in speech or in an event's subject are not entities
 
 from __future__ import annotations
 
+import functools
 from bisect import bisect_left, bisect_right
 from typing import Sequence
 
 from tabula.errors import InputError
 from tabula.model.domain import Domain
-from tabula.model.hints import ActionCall, Clause, Hints, UnusedWord
+from tabula.model.hints import ActionCall, Clause, Hints, Speech, UnusedWord
 from tabula.model.world import World
 from tabula.language.clauses import Part, SentenceReader, Verb
 from tabula.language.entities import EntityIndex, EntityMatch
@@ -57,12 +58,9 @@ class Parser:
         from tabula.language.wordnet import import_nltk
 
         import_nltk()
-        from nltk.stem.porter import PorterStemmer
-
         self.domain = domain
         self.world = world
-        stemmer = PorterStemmer()
-        self._entities = EntityIndex(domain, world, stemmer.stem)
+        self._entities = EntityIndex(domain, world, _stem)
         self._lexicon = Lexicon(domain, _wordnet_loader() if use_wordnet else None)
         self._verbs = VerbReader(domain, self._lexicon)
         lemmas = [lemma for a in domain.actions if a.is_command for lemma in a.lemmas]
@@ -143,7 +141,8 @@ class Parser:
         used = set(draft.trigger_used) | set(draft.quiet)
         covered = set(draft.covered) | {k for e in reader.entities if part.start <= e.start < part.end
                                         for k in range(e.start, e.end)}
-        covered |= {k for k in spoken if part.start <= k < part.end}
+        if draft.trigger is not None and any(isinstance(a, Speech) for a in draft.trigger.args):
+            covered |= {k for k in spoken if part.start <= k < part.end}
         reported = list(draft.reported)
         heads: dict[int, str] = {}
         for verb, reading in zip(part.verbs, draft.readings):
@@ -153,17 +152,29 @@ class Parser:
             if not reading.commands and not reading.constraints and verb.index not in reading.tokens:
                 heads[verb.index] = reader.word(verb.index) + (f" {verb.particle}" if verb.particle else "")  # type: ignore[operator]
                 covered |= {verb.particle_index} - {None}  # type: ignore[operator]
-        if part.kind == "event" and draft.trigger is None and part.verbs and part.verbs[0].base:
-            verb = part.verbs[0]
-            if verb.index not in covered and all(k != verb.index for k, _ in reported):
-                reported.append((verb.index, UnusedWord(word=reader.word(verb.index) or "", kind="verb",
-                                                        reason="matched no event the robot can wait for")))
-        unused = unused_words(reader, part, covered, heads, reported, self._suggest)
+        if part.kind == "event" and draft.trigger is None:
+            reported += _unused_condition(reader, part, draft, reported)
+        moving = {v.index for v, r in zip(part.verbs, draft.readings)
+                  if any(a.action == self.domain.move_action for h in r.commands for a in h.alternatives)}
+        unused = unused_words(reader, part, covered, heads, reported, self._suggest, moving)
         detached = tuple(dict.fromkeys(e.name for e in draft.entities if e not in used))
         constraints = tuple(dict.fromkeys(c for r in draft.readings for c in r.constraints)) + draft.constraints
         return Clause(text=draft.text, kind=part.kind, commands=tuple(h for r in draft.readings for h in r.commands),
                       detached=detached, trigger=draft.trigger, opener=part.opener, constraints=constraints,
                       unused=unused)
+
+
+def _unused_condition(reader: SentenceReader, part: Part, draft: Draft,
+                      reported: Sequence[tuple[int, UnusedWord]]) -> list[tuple[int, UnusedWord]]:
+    """For an event clause with no trigger that no order constraint used: its verb, or else its opener."""
+    verb = part.verbs[0] if part.verbs else None
+    if verb is not None and (verb.index in draft.covered or any(k == verb.index for k, _ in reported)):
+        return []
+    if verb is not None and verb.base:
+        return [(verb.index, UnusedWord(word=reader.word(verb.index) or "", kind="verb",
+                                        reason="matched no event the robot can wait for"))]
+    return [(part.start, UnusedWord(word=part.opener or "", kind="word",
+                                    reason=f"opens a condition that names no event the robot can wait for: {draft.text!r}"))]
 
 
 def _spoken(parts: Sequence[Part]) -> set[int]:
@@ -181,6 +192,20 @@ def _entities_in(entities: Sequence[EntityMatch], start: int, end: int, spoken: 
         if e.end <= end and e.start not in spoken:
             out.append(e)
     return out
+
+
+@functools.cache
+def _porter():
+    """nltk's Porter stemmer (one per process: it holds no state between words)."""
+    from nltk.stem.porter import PorterStemmer
+
+    return PorterStemmer()
+
+
+@functools.lru_cache(maxsize=8192)
+def _stem(word: str) -> str:
+    """The Porter stem of a word, memoized: every parser stems the same catalog names."""
+    return _porter().stem(word)
 
 
 def _wordnet_loader():

@@ -45,6 +45,11 @@ _LOWER = (frozenset(_SHIFT) | frozenset(_INVERTED) | frozenset(_PAST) | frozense
           | frozenset(w for phrase in _ADDRESSED for w in phrase.split()) | {"it", "there", "we", "you", "i"})
 
 
+_HAVE = frozenset({"have", "has", "had"})
+_PARTICIPLES = frozenset({"been", "got", "seen", "done", "gone", "had", "made", "taken", "found", "left", "eaten",
+                          "brought", "heard", "told", "said", "met", "read", "put", "set", "lost", "finished"})
+
+
 def _subject(words: list[str]) -> tuple[int, bool]:
     """How many words the subject of an indirect question takes, and whether it is the person spoken to."""
     if len(words) >= 2 and f"{words[0]} {words[1]}" in _ADDRESSED:
@@ -54,8 +59,11 @@ def _subject(words: list[str]) -> tuple[int, bool]:
     return (1, False) if words else (0, False)
 
 
-def _verb_phrase(verb: str, addressed: bool, base: Callable[[str], str | None]) -> tuple[str, str | None]:
-    """(auxiliary in front, verb kept after the subject) for the first verb of the question."""
+def _verb_phrase(verb: str, addressed: bool, base: Callable[[str], str | None], participle: bool) -> tuple[str, str | None]:
+    """(auxiliary in front, verb kept after the subject) for the first verb of the question; *have* is an
+    auxiliary only before a participle ("have you seen", but "do you have an appointment")."""
+    if verb in _HAVE and not participle:
+        return ("did" if verb == "had" else "do" if addressed or verb == "have" else "does"), "have"
     if verb in _INVERTED:
         return (_INVERTED[verb] if addressed else _KEEP_INVERTED.get(verb, verb)), None
     if verb in _PAST:
@@ -78,7 +86,9 @@ def _question(words: list[str], lead: str | None, base: Callable[[str], str | No
     rest = words[size:]
     if not rest:
         return " ".join(([lead] if lead else []) + words) + "?"
-    front, kept = _verb_phrase(rest[0], addressed, base)
+    nxt = rest[1] if len(rest) > 1 else ""
+    participle = nxt in _PARTICIPLES or (nxt.endswith(("ed", "en")) and len(nxt) > 3)
+    front, kept = _verb_phrase(rest[0], addressed, base, participle)
     tail = ([kept] if kept else []) + _shift(rest[1:], addressed)
     parts = ([lead] if lead else []) + [front, subject] + tail
     return " ".join(parts) + "?"

@@ -21,7 +21,7 @@ from dataclasses import dataclass, replace
 from typing import Sequence
 
 from tabula.model.domain import Domain
-from tabula.model.hints import ActionCall, CommandHint, Constraint, Hole, UnusedWord
+from tabula.model.hints import ActionCall, CommandHint, Constraint, Hole, Speech, UnusedWord
 from tabula.language.clauses import Part, SentenceReader, Verb
 from tabula.language.counts import find_count
 from tabula.language.entities import EntityMatch
@@ -149,8 +149,9 @@ class VerbReader:
     def _phrase_at(self, ctx: VerbContext, phrases: Sequence[tuple[str, ...]]) -> int:
         """The length of the first of ``phrases`` standing at the verb (0: none)."""
         reader, i = ctx.reader, ctx.verb.index
+        first = reader.word(i)
         for phrase in phrases:
-            if tuple(reader.word(i + k) for k in range(len(phrase))) == phrase:
+            if phrase[0] == first and tuple(reader.word(i + k) for k in range(len(phrase))) == phrase:
                 return len(phrase)
         return 0
 
@@ -298,7 +299,10 @@ class VerbReader:
         if not filled:
             return Reading()
         hints, used = self._coordinated(filled, joined)
-        return Reading(commands=hints, used=frozenset(used), tokens=ctx.verb_tokens, moves=self._moves(hints))
+        tokens = ctx.verb_tokens
+        if ctx.verb.speech is not None and any(isinstance(a, Speech) for f in filled for a in f.call.args):
+            tokens |= frozenset(range(ctx.verb.speech.start, ctx.verb.speech.end))
+        return Reading(commands=hints, used=frozenset(used), tokens=tokens, moves=self._moves(hints))
 
     def _coordinated(self, filled: list[Filled], joined: list[SpanEntity]) -> tuple[tuple[CommandHint, ...], set]:
         """One more command per *and*-coordinated entity, one more alternative per *or*-coordinated one."""
@@ -390,19 +394,43 @@ class VerbReader:
         return (word is not None and word not in CLOSED_WORDS and not word.isdigit()
                 and not any(e.start <= k < e.end for e in ctx.entities) and k not in ctx.verb_tokens)
 
+    def _wrong_object(self, ctx: VerbContext, reading: Reading) -> tuple[EntityMatch, str] | None:
+        """The direct object, when it is a physical entity no alternative could take (its first parameter
+        left a hole of a physical category): "pick up the kitchen"."""
+        direct = next((e for e in ctx.entities if lead_index(ctx.reader, e.start, ctx.verb.index) == ctx.last_verb_token), None)
+        if direct is None or direct in reading.used or "person" in direct.categories:
+            return None
+        if any(self.domain.is_abstract(c) for c in direct.categories):
+            return None
+        for hint in reading.commands:
+            for call in hint.alternatives:
+                first = call.args[0] if call.args else None
+                if call.action != self.move and isinstance(first, Hole) and not self.domain.is_abstract(first.category):
+                    return direct, first.category
+        return None
+
     def _known_objects(self, ctx: VerbContext, reading: Reading) -> Reading:
-        """A command with a hole where an unknown word stands is dropped, the word reported."""
+        """A command with a hole where an unknown word (or an entity of another category) stands is
+        dropped, and the word reported: it is never filled with something else."""
         holes = any(isinstance(a, Hole) for h in reading.commands for c in h.alternatives if c.action != self.move
                     for a in c.args)
-        unknown = self._unknown_objects(ctx) if holes and reading.rule != "greeting" else []
-        if not unknown:
+        if not holes or reading.rule == "greeting":
             return reading
         said = ctx.reader.word(ctx.verb.index) or ""
         said += f" {ctx.verb.particle}" if ctx.verb.particle else ""
         reports = tuple((k, UnusedWord(word=ctx.reader.word(k) or "", kind=kind,  # type: ignore[arg-type]
                                        reason=f"is no {kind} of the world or the catalog: {said!r} was not done"))
-                        for k, kind in unknown)
-        return replace(reading, commands=(), used=frozenset(), moves=(), unused=reading.unused + reports)
+                        for k, kind in self._unknown_objects(ctx))
+        wrong = self._wrong_object(ctx, reading)
+        if wrong is not None:
+            entity, category = wrong
+            reports += ((entity.start, UnusedWord(word=entity.name, kind="object",
+                                                  reason=f"is not {category}: {said!r} was not done")),)
+        if not reports:
+            return reading
+        quiet = reading.quiet | ({wrong[0]} if wrong is not None else set())
+        return replace(reading, commands=(), used=frozenset(), quiet=frozenset(quiet), moves=(),
+                       unused=reading.unused + reports)
 
     # ------------------------------------------------------------ negation
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 __all__ = ["Token", "tokenize", "sentences", "span_text"]
@@ -34,7 +35,7 @@ class Token:
     end: int
     kind: Literal["word", "quote", "punct"]
 
-    @property
+    @cached_property
     def norm(self) -> str:
         low = self.text.lower().replace("’", "'")
         if low in ("can't", "won't"):

@@ -28,8 +28,23 @@ __all__ = ["Suggester", "unused_words", "MAX_SUGGESTIONS"]
 MAX_SUGGESTIONS = 3
 """At most this many suggestions per word."""
 
-_NAME_CUTOFF = 0.6
+_NAME_CUTOFF = 0.66
 _VERB_CUTOFF = 0.8
+_NEAR_BEST = 0.1
+
+
+def _close(word: str, choices: Sequence[str], cutoff: float) -> list[str]:
+    """``difflib``'s close matches of ``word`` at least ``cutoff`` alike, and within 0.1 of the best one."""
+    scored = []
+    for choice in choices:
+        matcher = difflib.SequenceMatcher(None, word, choice)
+        if matcher.real_quick_ratio() >= cutoff and matcher.quick_ratio() >= cutoff and matcher.ratio() >= cutoff:
+            scored.append((matcher.ratio(), choice))
+    if not scored:
+        return []
+    best = max(r for r, _ in scored)
+    ranked = sorted((s for s in scored if s[0] >= best - _NEAR_BEST), key=lambda s: (-s[0], choices.index(s[1])))
+    return [c for _, c in ranked[:MAX_SUGGESTIONS]]
 
 
 class Suggester:
@@ -37,26 +52,31 @@ class Suggester:
 
     def __init__(self, names: Sequence[tuple[str, tuple[str, ...]]], lemmas: Iterable[str], key: Callable[[str], str]) -> None:
         self._names = list(dict.fromkeys(n for n, _ in names))
-        self._words = {n: ws for n, ws in names}
+        self._stems = {n: frozenset(key(w) for w in ws) for n, ws in names}
         self._spelled = {" ".join(ws): n for n, ws in reversed(names)}
         self._lemmas = sorted(set(lemmas))
         self._key = key
+        self._cache: dict[tuple[str, str], tuple[str, ...]] = {}
 
     def knows(self, word: str) -> bool:
         """True for a name of the world or the catalog."""
-        return word in self._words
+        return word in self._stems
 
     def names_for(self, word: str) -> tuple[str, ...]:
         """World and catalog names a noun may have meant: same stem as a name's word, then close spelling."""
-        key = self._key(word)
-        same = [n for n in self._names if key in {self._key(w) for w in self._words[n]}]
-        close = difflib.get_close_matches(word.lower(), list(self._spelled), n=MAX_SUGGESTIONS, cutoff=_NAME_CUTOFF)
-        return tuple(dict.fromkeys(same + [self._spelled[c] for c in close]))[:MAX_SUGGESTIONS]
+        if ("name", word) not in self._cache:
+            key = self._key(word)
+            same = [n for n in self._names if key in self._stems[n]]
+            close = _close(word.lower(), list(self._spelled), _NAME_CUTOFF)
+            self._cache[("name", word)] = tuple(dict.fromkeys(same + [self._spelled[c] for c in close]))[:MAX_SUGGESTIONS]
+        return self._cache[("name", word)]
 
     def lemmas_for(self, word: str) -> tuple[str, ...]:
         """Command lemmas a verb may have meant (a typo: "grabb" -> grab)."""
-        lemmas = [lemma for lemma in self._lemmas if lemma != word]
-        return tuple(difflib.get_close_matches(word, lemmas, n=MAX_SUGGESTIONS, cutoff=_VERB_CUTOFF))
+        if ("verb", word) not in self._cache:
+            lemmas = [lemma for lemma in self._lemmas if lemma != word]
+            self._cache[("verb", word)] = tuple(_close(word, lemmas, _VERB_CUTOFF))
+        return self._cache[("verb", word)]
 
 
 def _is_content(reader: SentenceReader, k: int) -> bool:
@@ -73,15 +93,16 @@ def _frame(reader: SentenceReader, k: int) -> bool:
     return (reader.word(nxt) or "").endswith("ing")
 
 
-def _kind(reader: SentenceReader, run: list[int], entity_starts: set[int]) -> list[str]:
-    """The kind of each word of a run: modifiers are words, the last word of a noun phrase an object or place."""
+def _kind(reader: SentenceReader, run: list[int], entity_starts: set[int], moving: set[int]) -> list[str]:
+    """The kind of each word of a run: modifiers are words, the last word of a noun phrase an object, or
+    a place after a locative preposition or a move ("patrol the aisles")."""
     after = run[-1] + 1
     if after in entity_starts:
         return ["word"] * len(run)
     k = run[0] - 1
     while reader.word(k) in DETERMINERS:
         k -= 1
-    last = "place" if reader.word(k) in LOCATIVE_PREPOSITIONS else "object"
+    last = "place" if reader.word(k) in LOCATIVE_PREPOSITIONS or k in moving else "object"
     return ["word"] * (len(run) - 1) + [last]
 
 
@@ -97,10 +118,12 @@ def _runs(indices: list[int]) -> list[list[int]]:
 
 
 def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: dict[int, str],
-                 reported: Sequence[tuple[int, UnusedWord]], suggest: Suggester) -> tuple[UnusedWord, ...]:
+                 reported: Sequence[tuple[int, UnusedWord]], suggest: Suggester,
+                 moving: set[int] = frozenset()) -> tuple[UnusedWord, ...]:  # type: ignore[assignment]
     """The unused words of one clause in token order: ``reported`` ones plus every uncovered content word.
 
-    ``heads`` maps the token of each verb that named nothing to the verb as said ("turn off").
+    ``heads`` maps the token of each verb that named nothing to the verb as said ("turn off"); ``moving``
+    holds the tokens of verbs that made a move.
     """
     found: list[tuple[int, UnusedWord]] = list(reported)
     skip = covered | {k for k, _ in reported}
@@ -114,7 +137,7 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
         else:
             loose.append(k)
     for run in _runs(loose):
-        for k, kind in zip(run, _kind(reader, run, entity_starts)):
+        for k, kind in zip(run, _kind(reader, run, entity_starts, moving)):
             word = reader.word(k) or ""
             found.append((k, UnusedWord(word=word, kind=kind, suggestions=suggest.names_for(word))))  # type: ignore[arg-type]
     return tuple(_with_suggestions(w, suggest) for _, w in sorted(found, key=lambda f: f[0]))

@@ -110,7 +110,8 @@ BLOCKS_VERB = frozenset(
 """A word right after one of these is a noun, not a verb ("the house", "in boxes")."""
 
 PARTICLES = frozenset(
-    {"up", "down", "in", "out", "off", "on", "away", "back", "around", "over", "through", "along", "aside", "about", "by", "together"}
+    {"up", "down", "in", "out", "off", "on", "away", "back", "around", "over", "through", "along", "aside", "about", "by", "together",
+     "home"}
 )
 """Verb particles: "pick up", "put away", "bring in", "bring them in"."""
 
@@ -221,7 +222,7 @@ MAX_REPEAT = 10
 """The largest count a command is repeated by ("say hello 3 times"); a larger count is reported, not obeyed."""
 
 GREETINGS = MappingProxyType({"greet": "Hello!", "hail": "Hello!", "salute": "Hello!", "welcome": "Welcome!",
-                              "thank": "Thank you!", "farewell": "Goodbye!"})
+                              "farewell": "Goodbye!"})
 """Speech verbs said without words: the fixed text a robot says for them ("greet them" -> say("Hello!"))."""
 
 DELIVERY_VERBS = frozenset({"take", "bring", "carry", "move", "deliver", "hand", "give", "pass", "transport", "return",
@@ -242,8 +243,8 @@ LOCATIVE_PREPOSITIONS = frozenset({"to", "into", "onto", "in", "inside", "on", "
                                    "towards", "near", "around", "by", "past", "across", "along", "outside", "behind"})
 """Prepositions before a place: an unknown word after one is reported as a place."""
 
-PRONOUN_AGREEMENT = MappingProxyType({"it": "thing", "them": "any", "her": "person", "him": "person"})
-"""Pronouns resolved to an earlier entity, and what they agree with: ``thing`` is a singular non-person,
+PRONOUN_AGREEMENT = MappingProxyType({"it": "thing", "one": "thing", "them": "any", "her": "person", "him": "person"})
+"""Pronouns resolved to an earlier entity ("bring one": one more of what was named), and what they agree with: ``thing`` is a singular non-person,
 ``person`` an entity of category person, ``any`` either."""
 
 CLOSED_WORDS = (NOT_VERBS | PARTICLES | PRONOUNS | AUXILIARIES | FRAME_VERBS | CATEGORY_NOUNS | COMMAND_CUES
