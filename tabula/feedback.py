@@ -31,7 +31,7 @@ from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status, SynthesisResult
 
 __all__ = ["FeedbackWarning", "Requirement", "Conflict", "feedback", "guesses", "creations", "conflict", "minimal_conflict",
-           "sketch_tails", "EXHAUSTIVE_LIMIT"]
+           "sketch_tails", "unused_words", "EXHAUSTIVE_LIMIT"]
 
 EXHAUSTIVE_LIMIT = 6
 """Up to this many requirements, the conflict search also tries every smaller subset (smallest set)."""
@@ -39,9 +39,9 @@ EXHAUSTIVE_LIMIT = 6
 
 @dataclass(frozen=True)
 class FeedbackWarning:
-    """One piece of feedback. ``kind``: guess, created, nondeterminism, conflict, tail."""
+    """One piece of feedback. ``kind``: guess, created, nondeterminism, conflict, tail, unused."""
 
-    kind: Literal["guess", "created", "nondeterminism", "conflict", "tail"]
+    kind: Literal["guess", "created", "nondeterminism", "conflict", "tail", "unused"]
     recording: int | None
     message: str
     details: tuple[str, ...] = ()
@@ -322,3 +322,15 @@ def sketch_tails(session: Session) -> tuple[FeedbackWarning, ...]:
         )
         for o in session.outcomes if o.waypoints.tail
     )
+
+
+def unused_words(session: Session) -> tuple[FeedbackWarning, ...]:
+    """One ``unused`` warning per recording whose utterance has words nothing used, each word named with
+    why and what it may have meant (docs/language.md, "Unused words"): nothing said is dropped silently."""
+    warnings = []
+    for outcome in session.outcomes:
+        details = tuple(w.describe() for w in outcome.hints.unused)
+        if details:
+            warnings.append(FeedbackWarning("unused", outcome.index, f"recording {outcome.index}: " + "; ".join(details),
+                                            details))
+    return tuple(warnings)

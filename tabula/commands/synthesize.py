@@ -39,7 +39,7 @@ def _warn(warnings) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tabula.feedback import feedback, sketch_tails
+    from tabula.feedback import feedback, sketch_tails, unused_words
     from tabula.model.load import load_case
     from tabula.session import Session
 
@@ -52,6 +52,7 @@ def run(args: argparse.Namespace) -> int:
             print(f"recording {o.index}: {r.status.value}, {cost}, {r.stats.nodes} nodes, "
                   f"{r.stats.seconds * 1000:.1f} ms ({r.stats.backend})", file=sys.stderr)
     _warn(sketch_tails(session))
+    _warn(unused_words(session))
     if not args.no_feedback:
         _warn(feedback(session))
     failed = session.failed

@@ -1,0 +1,336 @@
+"""Each class of issue 10 through the command line: ``tabula parse`` (JSON) and ``tabula synthesize``.
+
+Negation, spoken constraints, argument roles, coordination, counts, pronouns, event words, speech verbs
+without quotes, unknown words, the JSON form, and the utterance length limits. Synthesis is tested where
+it needs no later pipeline work (constraints are not yet enforced by synthesis): the program is right,
+or a warning names the word.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO
+from tabula.language import Parser
+from tabula.language.parser import MAX_UTTERANCE_CHARS, MAX_UTTERANCE_WORDS
+from tabula.model.load import load_case, load_domain
+from tabula.verify import parse_property
+
+WORLDS = REPO / "tests" / "language" / "worlds"
+
+
+def parsed(run_cli, domain: str, utterance: str) -> list[dict]:
+    """The clauses ``tabula parse --case <world> --format json`` prints."""
+    result = run_cli("parse", utterance, "--case", WORLDS / f"{domain}.json", "--format", "json")
+    assert result.code == 0 and result.err == [], result.err
+    return json.loads("\n".join(result.out))["clauses"]
+
+
+def calls(clause: dict) -> list[str]:
+    """``action(arg, ...)`` of the first alternative of each command (null: ``_``)."""
+    return [f"{h['alternatives'][0]['action']}({', '.join('_' if v is None else v for v in h['alternatives'][0]['args'].values())})"
+            for h in clause["commands"]]
+
+
+@pytest.fixture
+def synthesize(run_cli, tmp_path):
+    """``synthesize(domain, utterance, sketch) -> CliResult`` on the corpus world of ``domain``."""
+
+    def run(domain: str, utterance: str, sketch: list[str]):
+        case = json.loads((WORLDS / f"{domain}.json").read_text(encoding="utf-8"))
+        case["recordings"] = [{"utterance": utterance, "sketch": sketch}]
+        path = tmp_path / "case.json"
+        path.write_text(json.dumps(case), encoding="utf-8")
+        return run_cli("synthesize", path)
+
+    return run
+
+
+# ---------------------------------------------------------------- negation
+
+
+def test_a_negated_move_is_an_avoid_constraint_and_no_command(run_cli):
+    (clause,) = parsed(run_cli, "home", "Don't go into the kitchen")
+    assert clause["commands"] == [] and clause["detached"] == []
+    assert clause["constraints"] == [{"kind": "avoid", "places": ["kitchen"], "text": "Don't go into the kitchen",
+                                      "property": "always !at(kitchen)"}]
+
+
+@pytest.mark.parametrize("utterance", ["Stay away from the spill", "Avoid the spill", "Keep out of the spill",
+                                       "Never go to the spill", "Do not enter the spill"])
+def test_avoid_phrases_never_detach_the_place(run_cli, utterance):
+    (clause,) = parsed(run_cli, "store", utterance)
+    assert clause["commands"] == [] and clause["detached"] == []
+    assert [c["property"] for c in clause["constraints"]] == ["always !at(spill)"]
+
+
+def test_without_going_through_keeps_the_move_and_avoids_the_place(run_cli):
+    (clause,) = parsed(run_cli, "home", "Go to the bedroom without going through the hallway")
+    assert calls(clause) == ["moveTo(bedroom)"]
+    assert [c["property"] for c in clause["constraints"]] == ["always !at(hallway)"]
+
+
+def test_a_negated_action_is_a_forbid_constraint_the_verifier_parses(run_cli):
+    (clause,) = parsed(run_cli, "home", "don't pick up the toy")
+    assert clause["commands"] == []
+    (constraint,) = clause["constraints"]
+    assert constraint["kind"] == "forbid" and constraint["property"] == "always !grab(toy)"
+    assert constraint["action"] == {"action": "grab", "args": {"item": "toy"}}
+    parse_property(constraint["property"], load_domain("home"))
+
+
+def test_not_before_an_entity_excludes_it(run_cli):
+    (clause,) = parsed(run_cli, "home", "Go to the kitchen but not the garage")
+    assert calls(clause) == ["moveTo(kitchen)"] and clause["detached"] == []
+    assert [c["property"] for c in clause["constraints"]] == ["always !at(garage)"]
+
+
+def test_a_negated_verb_naming_nothing_is_reported_never_done(run_cli):
+    (clause,) = parsed(run_cli, "home", "Don't touch the toy")
+    assert clause["commands"] == [] and clause["detached"] == [] and clause["constraints"] == []
+    assert [(w["word"], w["kind"]) for w in clause["unused"]] == [("touch", "verb"), ("toy", "object")]
+
+
+def test_synthesis_never_goes_to_a_place_said_to_avoid(synthesize):
+    result = synthesize("home", "Don't go into the kitchen", ["home base", "hallway", "bedroom"])
+    assert result.code == 0 and not any("kitchen" in line for line in result.out[1:]), result.out  # [0]: the title
+
+
+def test_synthesis_of_stay_away_from_the_spill_does_not_visit_it(synthesize):
+    result = synthesize("store", "Stay away from the spill", ["charging station", "entrance", "aisle_1"])
+    assert result.code == 0 and not any("spill" in line or "aisle_3" in line for line in result.out[1:]), result.out
+
+
+# ---------------------------------------------------------------- spoken constraints
+
+
+@pytest.mark.parametrize("utterance, expected", [
+    ("do not go to the garage until you have been to the kitchen", "(!at(garage) until at(kitchen)) | always !at(garage)"),
+    ("Go to the kitchen before the garage", "(!at(garage) until at(kitchen)) | always !at(garage)"),
+    ("Go to the garage only after you have been to the kitchen", "(!at(garage) until at(kitchen)) | always !at(garage)"),
+    ("Keep checking the hallway", "always eventually at(hallway)"),
+    ("Patrol the hallway and the bedroom", "always eventually at(hallway) & always eventually at(bedroom)"),
+])
+def test_spoken_constraints_are_properties_of_the_verifier(run_cli, utterance, expected):
+    clauses = parsed(run_cli, "home", utterance)
+    (constraint,) = [c for clause in clauses for c in clause["constraints"]]
+    assert constraint["property"] == expected
+    case = load_case(WORLDS / "home.json")
+    parse_property(constraint["property"], case.domain, {e.name for e in case.domain.catalog} | set(case.world.names))
+
+
+def test_a_plain_sequence_of_moves_is_commands_not_a_constraint(run_cli):
+    (clause,) = parsed(run_cli, "home", "First go to the kitchen, then go to the garage")
+    assert calls(clause) == ["moveTo(kitchen)", "moveTo(garage)"] and clause["constraints"] == []
+
+
+def test_an_order_without_a_move_names_its_place_not_detached(run_cli):
+    command, event = parsed(run_cli, "home", "do not go to the garage until you have been to the kitchen")
+    assert command["commands"] == [] and command["detached"] == [] and event["detached"] == []
+    assert event["opener"] == "until" and "trigger" not in event
+
+
+# ---------------------------------------------------------------- argument roles
+
+
+@pytest.mark.parametrize("domain, utterance, expected", [
+    ("home", "Take the toy to the chest", ["grab(toy)", "put(toy, chest)"]),
+    ("home", "Bring the groceries to the kitchen", ["grab(groceries)", "put(groceries, kitchen)"]),
+    ("home", "Carry the toy into the bedroom", ["grab(toy)", "put(toy, bedroom)"]),
+    ("home", "Move the groceries to the cabinets", ["grab(groceries)", "put(groceries, cabinets)"]),
+    ("hospital", "Take the visitor to the elevator", ["moveTo(visitor)", "moveTo(elevator)"]),
+    ("hospital", "Escort the visitor to the pharmacy", ["moveTo(visitor)", "moveTo(pharmacy)"]),
+    ("hospital", "Walk the visitor to the waiting room", ["moveTo(visitor)", "moveTo(waiting room)"]),
+    ("home", "Deliver the message to the person", ["tell(message)"]),
+    ("office", "Deliver the message to the person", ["tell(person, message)"]),
+    ("hospital", "Hand the brochure to the visitor", ["grab(brochure)", "put(brochure, visitor)"]),
+    ("hospital", "Give the visitor a brochure", ["grab(brochure)", "put(brochure, visitor)"]),
+])
+def test_roles_follow_the_categories_of_the_domain(run_cli, domain, utterance, expected):
+    (clause,) = parsed(run_cli, domain, utterance)
+    assert calls(clause) == expected
+
+
+def test_synthesis_delivers_the_item_where_it_was_said(synthesize):
+    result = synthesize("home", "Take the toy to the chest", ["home base", "living room"])
+    assert result.code == 0 and "  2. at chest: put(toy, chest)" in result.out, result.out
+
+
+def test_synthesis_escorts_a_person_and_never_grabs_them(synthesize):
+    result = synthesize("hospital", "Take the visitor to the elevator", ["charging station", "entrance", "elevator"])
+    assert result.code == 0 and not any("grab" in line for line in result.out)
+    assert "  1. at visitor: (nothing)" in result.out and "  2. at elevator: (nothing)" in result.out
+
+
+# ---------------------------------------------------------------- coordination, counts, pronouns
+
+
+@pytest.mark.parametrize("domain, utterance, expected", [
+    ("home", "pick up the toy and the groceries", ["grab(toy)", "grab(groceries)"]),
+    ("store", "go to the entrance, then to the produce section, then back to the cashiers",
+     ["moveTo(entrance)", "moveTo(produce_section)", "moveTo(cashiers)"]),
+    ("office", "visit the mail room, the printer room and the kitchen",
+     ["moveTo(mail room)", "moveTo(printer room)", "moveTo(kitchen)"]),
+    ("home", "say 'dinner is ready' three times", ["say(dinner is ready)"] * 3),
+    ("home", "say hello twice", ["say(hello)"] * 2),
+    ("home", "grab the groceries and put them in the cabinets", ["grab(groceries)", "put(groceries, cabinets)"]),
+    ("home", "pick up the toy and put it in the chest", ["grab(toy)", "put(toy, chest)"]),
+    ("home", "pick up the toy and the groceries and put them in the chest", ["grab(toy)", "grab(groceries)", "put(_, chest)"]),
+])
+def test_coordination_counts_and_pronouns(run_cli, domain, utterance, expected):
+    (clause,) = parsed(run_cli, domain, utterance)
+    assert calls(clause) == expected
+
+
+def test_or_makes_alternatives_of_one_command(run_cli):
+    (clause,) = parsed(run_cli, "home", "go to the kitchen or the garage")
+    (hint,) = clause["commands"]
+    assert [a["args"]["destination"] for a in hint["alternatives"]] == ["kitchen", "garage"]
+
+
+def test_a_count_past_the_limit_is_reported(run_cli):
+    (clause,) = parsed(run_cli, "home", "say hello 50 times")
+    assert calls(clause) == ["say(hello)"] and [w["word"] for w in clause["unused"]] == ["50 times"]
+
+
+def test_synthesis_of_visits_in_a_list(synthesize):
+    result = synthesize("office", "visit the mail room, the printer room and the kitchen", ["home base", "lobby"])
+    assert result.code == 0, result.err
+    text = "\n".join(result.out)
+    assert text.index("at mail room") < text.index("at printer room") < text.index("at kitchen")
+
+
+def test_synthesis_resolves_the_pronoun(synthesize):
+    result = synthesize("home", "grab the groceries and put them in the cabinets", ["home base", "garage", "kitchen"])
+    assert result.code == 0 and "  2. at cabinets: put(groceries, cabinets)" in result.out, result.out
+
+
+# ---------------------------------------------------------------- event words
+
+
+@pytest.mark.parametrize("utterance, opener", [
+    ("when I arrive say hello", "when"), ("whenever someone comes in say hi", "whenever"),
+    ("if they say yes go to the kitchen", "if"), ("once someone arrives say hi", "once"),
+    ("as soon as I arrive say hi", "as soon as"), ("after you visit the kitchen go to the garage", "after"),
+    ("before you go to the garage say bye", "before"), ("until I say stop patrol the hallway", "until"),
+    ("unless they say stop keep going", "unless"),
+])
+def test_every_event_clause_names_its_opener(run_cli, utterance, opener):
+    clauses = parsed(run_cli, "home", utterance)
+    assert [c["opener"] for c in clauses if c["kind"] == "event"] == [opener]
+    assert all("opener" not in c for c in clauses if c["kind"] == "command")
+
+
+def test_until_and_unless_are_never_the_branch_condition():
+    parser = Parser(load_domain("home"))
+    hints = parser.parse("patrol the hallway until I say stop")
+    assert hints.clauses[1].trigger is not None and hints.trigger is None
+    assert [o for o, _ in hints.events] == ["until"]
+    assert parser.parse("unless they say stop, keep going").trigger is None
+    assert parser.parse("when I arrive, patrol the hallway until I say stop").trigger.action == "when_approach"
+
+
+# ---------------------------------------------------------------- speech verbs without quotes
+
+
+@pytest.mark.parametrize("domain, utterance, expected", [
+    ("hospital", "greet them", ["say(Hello!)"]),
+    ("hospital", "welcome the visitor", ["say(Welcome!)"]),
+    ("hospital", "ask them if they need a wheelchair", ["say(Do you need a wheelchair?)"]),
+    ("hospital", "ask the visitor whether they would like a brochure", ["say(Would you like a brochure?)"]),
+    ("store", "ask the customer where they want to go", ["say(Where do you want to go?)"]),
+    ("home", "tell them to wait in the hallway", ["say(Please wait in the hallway.)"]),
+])
+def test_speech_verbs_without_quotes_say_what_is_meant(run_cli, domain, utterance, expected):
+    (clause,) = parsed(run_cli, domain, utterance)
+    assert calls(clause) == expected
+
+
+def test_synthesis_says_the_greeting_and_the_direct_question(synthesize):
+    result = synthesize("hospital", "Greet the visitor and ask them if they need a wheelchair", ["charging station", "entrance"])
+    assert result.code == 0 and '  1. at visitor: say("Hello!"); say("Do you need a wheelchair?")' in result.out, result.out
+
+
+# ---------------------------------------------------------------- unknown words
+
+
+def test_unknown_verbs_are_reported(run_cli):
+    (clause,) = parsed(run_cli, "office", "Photocopy the printout and staple it")
+    assert clause["commands"] == [] and clause["detached"] == ["printout"]
+    assert [(w["word"], w["kind"]) for w in clause["unused"]] == [("photocopy", "verb"), ("staple", "verb")]
+
+
+def test_an_unknown_object_is_never_replaced_by_another(run_cli):
+    (clause,) = parsed(run_cli, "home", "pick up the stapler")
+    assert clause["commands"] == []
+    assert clause["unused"] == [{"word": "stapler", "kind": "object", "suggestions": [],
+                                 "reason": "is no object of the world or the catalog: 'pick up' was not done"}]
+
+
+def test_a_typo_gets_a_suggestion(run_cli):
+    (clause,) = parsed(run_cli, "office", "go to the mailroom")
+    assert clause["unused"][0]["word"] == "mailroom" and clause["unused"][0]["suggestions"] == ["mail room"]
+    (clause,) = parsed(run_cli, "home", "pick up the toi")
+    assert clause["commands"] == [] and clause["unused"][0]["suggestions"] == ["toy"]
+
+
+def test_names_match_whatever_their_case(run_cli, write_case):
+    (clause,) = parsed(run_cli, "hospital", "Go to the Waiting Room")
+    assert calls(clause) == ["moveTo(waiting room)"]
+    world = {"format": "tabula-case/1", "domain": "home", "world": {"regions": ["home base", "Kitchen"]},
+             "recordings": [{"utterance": "", "sketch": ["home base", "Kitchen"]}]}
+    result = run_cli("parse", "go to the kitchen", "--case", write_case(world), "--format", "json")
+    assert json.loads("\n".join(result.out))["clauses"][0]["commands"][0]["alternatives"][0]["args"] == {
+        "destination": "Kitchen"}
+
+
+def test_synthesize_warns_of_every_unused_word(synthesize):
+    result = synthesize("office", "Photocopy the printout and staple it", ["home base", "mail room"])
+    assert result.code == 0
+    assert "tabula synthesize: warning: recording 0: 'photocopy' matched no action; 'staple' matched no action" in result.err
+
+
+def test_synthesize_warns_of_an_unknown_object_with_a_suggestion(synthesize):
+    result = synthesize("home", "Pick up the toi", ["home base", "living room"])
+    assert result.code == 0 and not any("grab" in line for line in result.out)
+    assert ("tabula synthesize: warning: recording 0: 'toi' is no object of the world or the catalog: "
+            "'pick up' was not done (did you mean toy?)") in result.err
+
+
+# ---------------------------------------------------------------- text output and limits
+
+
+def test_text_output_shows_opener_constraints_and_unused_words(run_cli):
+    result = run_cli("parse", "Don't go into the kitchen until I say ok. Photocopy it", "--case", WORLDS / "home.json")
+    assert result.out == [
+        "clause 1 (command): Don't go into the kitchen",
+        "  constraint (avoid): always !at(kitchen)",
+        "clause 2 (event): until I say ok",
+        "  opener: until",
+        "  trigger: say('ok')",
+        "clause 3 (command): Photocopy it",
+        "  unused verb: 'photocopy' matched no action",
+    ]
+
+
+def test_a_long_utterance_parses_in_one_pass():
+    hints = Parser(load_domain("home")).parse("if " * 800)
+    assert len(hints.clauses) == 1 and hints.commands == ()
+
+
+@pytest.mark.parametrize("text, message", [
+    ("if " * 10_000, f"longer than {MAX_UTTERANCE_CHARS} characters"),
+    ("a " * 10_000, f"more than {MAX_UTTERANCE_WORDS} words"),
+])
+def test_an_utterance_past_the_limits_is_refused_with_one_line(run_cli, text, message):
+    result = run_cli("parse", text)
+    assert result.code == 2 and result.out == [] and len(result.err) == 1
+    assert result.err[0].startswith("tabula parse: error: utterance: ") and message in result.err[0]
+
+
+def test_the_longest_utterance_allowed_still_parses():
+    text = ("go to the kitchen and " * (MAX_UTTERANCE_WORDS // 5))[:MAX_UTTERANCE_CHARS]
+    assert len(Parser(load_domain("home")).parse(text).commands) == MAX_UTTERANCE_WORDS // 5
