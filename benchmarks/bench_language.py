@@ -1,9 +1,10 @@
 """Benchmark of the language front end (not part of the test run): ``python benchmarks/bench_language.py``.
 
-Prints how long importing nltk and loading WordNet take in this process, then the median time to
-parse each reference utterance, with a reused :class:`~tabula.language.Parser` and with
-:func:`~tabula.language.parse_utterance` (which builds a new parser every call).
-Targets (issue 3): WordNet load < 1.5 s; parse < 5 ms after load.
+Prints how long importing nltk and loading WordNet take in this process; the median time to parse each
+reference utterance with a reused :class:`~tabula.language.Parser` and with
+:func:`~tabula.language.parse_utterance` (a new parser every call, as a session does); the median over
+the language corpus (tests/language/corpus.json, each domain with its world); and the time of long
+inputs ("if " repeated, up to and past the utterance limits). Target: median parse < 2 ms per utterance.
 """
 
 from __future__ import annotations
@@ -14,12 +15,16 @@ import sys
 import time
 from pathlib import Path
 
-REFERENCE_CASES = Path(__file__).resolve().parent.parent.parent / "shared" / "reference" / "cases"
+REPO = Path(__file__).resolve().parent.parent
+REFERENCE_CASES = REPO / "tests" / "reference" / "cases"
+CORPUS = REPO / "tests" / "language" / "corpus.json"
+WORLDS = REPO / "tests" / "language" / "worlds"
 FALLBACK = [
     "Put the groceries away.", "Stop when I say exit.", "say hello", "when someone approaches the entry say hello",
     "put the toys in the chest", "tell the story of Cinderella", "when I arrive bring them in",
 ]
 ROUNDS = 200
+LONG = (800, 2000, 10_000)
 
 
 def utterances() -> list[str]:
@@ -43,21 +48,12 @@ def median_ms(call, rounds: int = ROUNDS) -> float:
     return statistics.median(timed(call) for _ in range(rounds)) * 1000
 
 
-def main() -> int:
-    import_s = timed(lambda: __import__("nltk"))
-    from tabula.language import Parser, parse_utterance
-    from tabula.language.wordnet import load_wordnet
-    from tabula.model.load import load_domain
+def reference(parser, domain) -> None:
+    from tabula.language import parse_utterance
 
-    load_s = timed(load_wordnet)
-    domain = load_domain("home")
-    parser = Parser(domain)
     texts = utterances()
     for text in texts:  # first parse of each: fills the parser's verb cache
         parser.parse(text)
-    print(f"import nltk:        {import_s * 1000:8.1f} ms")
-    print(f"load WordNet:       {load_s * 1000:8.1f} ms   (target < 1500 ms; reader construction only)")
-    print(f"import + load:      {(import_s + load_s) * 1000:8.1f} ms")
     print(f"{'utterance':60s} {'Parser.parse':>13s} {'parse_utterance':>16s}")
     warm, cold = [], []
     for text in texts:
@@ -66,8 +62,58 @@ def main() -> int:
         warm.append(w)
         cold.append(c)
         print(f"{text[:58]!r:60s} {w:10.3f} ms {c:13.3f} ms")
-    print(f"median over {len(texts)} utterances: Parser.parse {statistics.median(warm):.3f} ms, "
-          f"parse_utterance {statistics.median(cold):.3f} ms (target < 5 ms)")
+    print(f"median over {len(texts)} reference utterances: Parser.parse {statistics.median(warm):.3f} ms, "
+          f"parse_utterance {statistics.median(cold):.3f} ms (target < 2 ms)")
+
+
+def corpus() -> None:
+    from tabula.language import Parser
+    from tabula.model.load import load_case
+
+    cases = json.loads(CORPUS.read_text(encoding="utf-8"))["cases"]
+    worlds = {d: load_case(WORLDS / f"{d}.json") for d in {c["domain"] for c in cases}}
+    parsers = {d: Parser(c.domain, c.world) for d, c in worlds.items()}
+    warm = []
+    cold = []
+    for case in cases:
+        parser, world = parsers[case["domain"]], worlds[case["domain"]]
+        parser.parse(case["say"])
+        warm.append(median_ms(lambda: parser.parse(case["say"]), rounds=20))
+        cold.append(median_ms(lambda: Parser(world.domain, world.world).parse(case["say"]), rounds=5))
+    print(f"median over {len(cases)} corpus utterances: Parser.parse {statistics.median(warm):.3f} ms, "
+          f"new Parser each time {statistics.median(cold):.3f} ms (target < 2 ms)")
+
+
+def long_inputs(parser) -> None:
+    from tabula.errors import InputError
+
+    for n in LONG:
+        text = "if " * n
+        start = time.perf_counter()
+        try:
+            parser.parse(text)
+            outcome = "parsed"
+        except InputError as exc:
+            outcome = f"refused: {exc}"
+        print(f'"if " x {n:>6}: {(time.perf_counter() - start) * 1000:9.1f} ms  {outcome}')
+
+
+def main() -> int:
+    import_s = timed(lambda: __import__("nltk"))
+    from tabula.language import Parser
+    from tabula.language.wordnet import load_wordnet
+    from tabula.model.load import load_domain
+
+    load_s = timed(load_wordnet)
+    domain = load_domain("home")
+    parser = Parser(domain)
+    print(f"import nltk:        {import_s * 1000:8.1f} ms")
+    print(f"load WordNet:       {load_s * 1000:8.1f} ms   (target < 1500 ms; reader construction only)")
+    print(f"import + load:      {(import_s + load_s) * 1000:8.1f} ms")
+    reference(parser, domain)
+    if CORPUS.is_file():
+        corpus()
+    long_inputs(parser)
     return 0
 
 
