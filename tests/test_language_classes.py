@@ -133,6 +133,11 @@ def test_an_order_without_a_move_names_its_place_not_detached(run_cli):
     assert event["opener"] == "until" and "trigger" not in event
 
 
+def test_synthesis_of_a_patrol_visits_its_place(synthesize):
+    result = synthesize("home", "Keep checking the hallway", ["home base", "hallway"])
+    assert result.code == 0 and "  1. at hallway: (nothing)" in result.out and result.err == [], result
+
+
 # ---------------------------------------------------------------- argument roles
 
 
