@@ -54,7 +54,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args._run(args) or 0)
     except TabulaError as exc:
-        print(f"tabula {args.command}: error: {exc}", file=sys.stderr)
+        from tabula.model.names import shown  # a name in the message cannot break the line
+
+        print(f"tabula {args.command}: error: {shown(str(exc))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"tabula {args.command}: interrupted", file=sys.stderr)

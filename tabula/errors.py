@@ -31,7 +31,17 @@ class InputError(TabulaError):
         where = f"{self.field}: " if self.field else ""
         if self.value is None:
             return f"{where}{self.message}"
-        return f"{where}{self.message} (got {self.value!r})"
+        return f"{where}{self.message} (got {_brief(self.value)})"
+
+
+def _brief(value: Any, limit: int = 200) -> str:
+    """``repr(value)``, cut to ``limit`` characters (a huge value stays one short line; a repr that fails,
+    such as an integer beyond Python's digit limit, is described instead)."""
+    try:
+        text = repr(value)
+    except ValueError:
+        return f"<{type(value).__name__} too large to show>"
+    return text if len(text) <= limit else text[: limit - 5] + "...." + text[-1]
 
 
 class CaseFormatError(InputError):

@@ -4,26 +4,35 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Union
 
-from pydantic import Field, model_validator
+from pydantic import AfterValidator, Field, StrictInt, StringConstraints, model_validator
 
 from tabula.model.domain import Domain, Frozen
-from tabula.model.world import Point, World
+from tabula.model.names import (
+    RECORDING_LIMIT, SKETCH_LIMIT, UTTERANCE_LIMIT, Coordinate, Name, check_path, check_text,
+)
+from tabula.model.world import MapPoint, World
 
-__all__ = ["SketchPoint", "RegionSketch", "PolylineSketch", "Sketch", "Recording", "Penalties", "MapRef", "Case"]
+Utterance = Annotated[str, StringConstraints(strict=True, max_length=UTTERANCE_LIMIT), AfterValidator(check_text)]
+"""What a person said in one recording: at most :data:`~tabula.model.names.UTTERANCE_LIMIT` characters."""
+
+PathText = Annotated[str, StringConstraints(strict=True, min_length=1, max_length=4096), AfterValidator(check_path)]
+"""A file path or a case name as written (no control characters, NUL included)."""
+
+__all__ = ["Utterance", "SketchPoint", "RegionSketch", "PolylineSketch", "Sketch", "Recording", "Penalties", "MapRef", "Case"]
 
 
 class SketchPoint(Frozen):
     """One region a sketch passes through. Equal ``waypoint_id`` marks the same waypoint (a revisit)."""
 
-    region: str = Field(min_length=1)
-    waypoint_id: int | None = None
+    region: Name
+    waypoint_id: StrictInt | None = None
 
 
 class RegionSketch(Frozen):
     """A sketch given as the sequence of regions it enters; the first is where the finger started."""
 
     kind: Literal["regions"] = "regions"
-    points: tuple[SketchPoint, ...] = Field(min_length=1)
+    points: tuple[SketchPoint, ...] = Field(min_length=1, max_length=SKETCH_LIMIT)
 
     @property
     def regions(self) -> tuple[str, ...]:
@@ -34,7 +43,7 @@ class PolylineSketch(Frozen):
     """A sketch given as a polyline of map points (metres); turned into regions by :mod:`tabula.sketch`."""
 
     kind: Literal["polyline"] = "polyline"
-    points: tuple[Point, ...] = Field(min_length=1)
+    points: tuple[MapPoint, ...] = Field(min_length=1, max_length=SKETCH_LIMIT)
 
 
 Sketch = Annotated[Union[RegionSketch, PolylineSketch], Field(discriminator="kind")]
@@ -43,7 +52,7 @@ Sketch = Annotated[Union[RegionSketch, PolylineSketch], Field(discriminator="kin
 class Recording(Frozen):
     """One utterance plus one sketch."""
 
-    utterance: str = ""
+    utterance: Utterance = ""
     sketch: Sketch
 
 
@@ -60,18 +69,18 @@ class MapRef(Frozen):
     """A ROS map_server occupancy grid used as background: image path (written relative to the case file,
     made absolute when the case is loaded from a file) and geometry."""
 
-    image: str
-    resolution: float = Field(gt=0)
-    origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    image: PathText
+    resolution: Coordinate = Field(gt=0)
+    origin: tuple[Coordinate, Coordinate, Coordinate] = (0.0, 0.0, 0.0)
 
 
 class Case(Frozen):
     """Everything one synthesis session needs: a domain, a world and the recordings, in order."""
 
-    name: str = "case"
+    name: PathText = "case"
     domain: Domain
     world: World
-    recordings: tuple[Recording, ...] = Field(min_length=1)
+    recordings: tuple[Recording, ...] = Field(min_length=1, max_length=RECORDING_LIMIT)
     penalties: Penalties = Penalties()
     map: MapRef | None = None
 

@@ -8,13 +8,15 @@ order that breaks ties between equally cheap traces.
 
 from __future__ import annotations
 
+import difflib
 from enum import Enum
 from functools import cached_property
 from typing import Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, model_validator
 
 from tabula.errors import DomainError
+from tabula.model.names import ACTION_LIMIT, CATALOG_LIMIT, EntityValue, Name, Text
 
 __all__ = [
     "ActionType",
@@ -63,18 +65,18 @@ class ActionType(str, Enum):
 class ParamRef(Frozen):
     """A condition value that refers to an argument of the action: ``{"param": "item"}``."""
 
-    param: str
+    param: Name
 
 
-Value = Union[bool, str, ParamRef]
+Value = Union[StrictBool, EntityValue, ParamRef]
 """A condition value: a boolean, an entity name (``""`` for nothing), or a parameter reference."""
 
 
 class Parameter(Frozen):
     """One formal argument of an action, typed by an entity category."""
 
-    name: str = Field(min_length=1)
-    category: str = Field(min_length=1)
+    name: Name
+    category: Name
 
     @property
     def is_speech(self) -> bool:
@@ -85,14 +87,14 @@ class Parameter(Frozen):
 class ActionSchema(Frozen):
     """An action of the domain (ungrounded)."""
 
-    name: str = Field(min_length=1)
-    types: tuple[ActionType, ...] = Field(min_length=1)
-    params: tuple[Parameter, ...] = ()
-    preconditions: dict[str, Value] = {}
-    postconditions: dict[str, Value] = {}
-    synsets: tuple[str, ...] = ()
-    lemmas: tuple[str, ...] = ()
-    doc: str = ""
+    name: Name
+    types: tuple[ActionType, ...] = Field(min_length=1, max_length=3)
+    params: tuple[Parameter, ...] = Field(default=(), max_length=20)
+    preconditions: dict[Name, Value] = {}
+    postconditions: dict[Name, Value] = {}
+    synsets: tuple[Name, ...] = ()
+    lemmas: tuple[Name, ...] = ()
+    doc: Text = ""
 
     @model_validator(mode="after")
     def _check_refs(self) -> "ActionSchema":
@@ -130,9 +132,9 @@ class ActionSchema(Frozen):
 class StateVariable(Frozen):
     """A robot-state variable. ``initial=None``: undefined at start, so preconditions on it hold vacuously."""
 
-    name: str = Field(min_length=1)
+    name: Name
     type: Literal["bool", "entity"]
-    initial: bool | str | None = None
+    initial: StrictBool | EntityValue | None = None
 
     @model_validator(mode="after")
     def _check_initial(self) -> "StateVariable":
@@ -148,8 +150,8 @@ class StateVariable(Frozen):
 class Entity(Frozen):
     """A catalog entry: a name and the categories it belongs to."""
 
-    name: str = Field(min_length=1)
-    categories: tuple[str, ...] = Field(min_length=1)
+    name: Name
+    categories: tuple[Name, ...] = Field(min_length=1, max_length=100)
 
 
 class Domain(Frozen):
@@ -161,15 +163,15 @@ class Domain(Frozen):
     location and the item it carries (the semantics of visits and locality refer to them).
     """
 
-    name: str = Field(min_length=1)
-    description: str = ""
-    move_action: str = "moveTo"
-    location_variable: str = "currLocation"
-    carry_variable: str = "carryingItem"
-    abstract_categories: tuple[str, ...] = (SPEECH, "narrative")
-    state: tuple[StateVariable, ...]
-    actions: tuple[ActionSchema, ...]
-    catalog: tuple[Entity, ...] = ()
+    name: Name
+    description: Text = ""
+    move_action: Name = "moveTo"
+    location_variable: Name = "currLocation"
+    carry_variable: Name = "carryingItem"
+    abstract_categories: tuple[Name, ...] = (SPEECH, "narrative")
+    state: tuple[StateVariable, ...] = Field(max_length=ACTION_LIMIT)
+    actions: tuple[ActionSchema, ...] = Field(max_length=ACTION_LIMIT)
+    catalog: tuple[Entity, ...] = Field(default=(), max_length=CATALOG_LIMIT)
 
     @model_validator(mode="after")
     def _check(self) -> "Domain":
@@ -191,6 +193,7 @@ class Domain(Frozen):
             raise DomainError("move_action", self.move_action, "not among the actions")
         if len(move.params) != 1:
             raise DomainError("move_action", self.move_action, "the move action must take exactly one parameter")
+        _check_categories(self)
         return self
 
     @cached_property
@@ -257,3 +260,25 @@ def _check_value_type(action: ActionSchema, kind: str, var: StateVariable, value
     if var.type == "entity" and not isinstance(value, str):
         raise DomainError(f"actions[{action.name}].{kind}.{var.name}", value, "must be an entity name")
 
+
+
+def _check_categories(domain: Domain) -> None:
+    """A category used on one side only (by a parameter but no catalog entity, or the other way round) must
+    not be a near-miss of one used on the other side: ``grabable`` beside ``grabbable`` is a misspelling."""
+    held = {c for e in domain.catalog for c in e.categories} | {SPEECH, *domain.abstract_categories}
+    taken = {p.category for a in domain.actions for p in a.params}
+    for action in domain.actions:
+        for p in action.params:
+            if p.category not in held and _did_you_mean(p.category, held):
+                raise DomainError(f"actions[{action.name}].params[{p.name}].category", p.category,
+                                  f"unknown category: no catalog entity has it{_did_you_mean(p.category, held)}")
+    for entity in domain.catalog:
+        for c in entity.categories:
+            if c not in taken and _did_you_mean(c, taken):
+                raise DomainError(f"catalog[{entity.name}].categories", c,
+                                  f"unknown category: no action takes it{_did_you_mean(c, taken)}")
+
+
+def _did_you_mean(word: str, choices: set[str]) -> str:
+    close = difflib.get_close_matches(word, sorted(choices), n=1, cutoff=0.8)
+    return f" (did you mean {close[0]!r}?)" if close else ""

@@ -12,6 +12,9 @@ Every failure is an :class:`~tabula.errors.InputError` naming the field and the 
 from __future__ import annotations
 
 import json
+import math
+import os
+import re
 from importlib import resources
 from pathlib import Path
 from typing import Any, Callable, TypeVar
@@ -22,6 +25,7 @@ from tabula.errors import CaseFormatError, DomainError, InputError, SketchError,
 from tabula.files import CASE_FILE_LIMIT, read_text
 from tabula.model.case import Case, MapRef, Penalties, PolylineSketch, Recording, RegionSketch, SketchPoint
 from tabula.model.domain import Domain
+from tabula.model.names import COORDINATE_LIMIT, JSON_DEPTH_LIMIT
 from tabula.model.world import Region, World, WorldObject
 
 __all__ = [
@@ -69,12 +73,42 @@ def read_json(path: str | Path, field: str = "file") -> Any:
 
 
 def parse_json_text(text: str, source: str, field: str = "file") -> Any:
+    """Parse JSON strictly: no NaN or Infinity, no number too large for a float, no integer of more than
+    4,300 digits, nesting at most :data:`~tabula.model.names.JSON_DEPTH_LIMIT` deep."""
     try:
-        return json.loads(text, object_pairs_hook=_object_pairs)
+        data = json.loads(text, object_pairs_hook=_object_pairs, parse_constant=_no_constant, parse_float=_float)
     except json.JSONDecodeError as exc:
         raise CaseFormatError(
             field, source, f"not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}"
         ) from None
+    except RecursionError:
+        raise CaseFormatError(field, source, f"not usable JSON: nested more than {JSON_DEPTH_LIMIT} deep") from None
+    except ValueError as exc:  # an integer beyond Python's digit limit, or a constant or float refused below
+        raise CaseFormatError(field, source, f"not usable JSON: {str(exc).split(';')[0]}") from None
+    _check_depth(data, field, source)
+    return data
+
+
+def _no_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def _float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"the number {text[:40]} is too large")
+    return value
+
+
+def _check_depth(data: Any, field: str, source: str) -> None:
+    """Nesting of arrays and objects at most JSON_DEPTH_LIMIT deep (checked without recursion)."""
+    stack = [(data, 1)]
+    while stack:
+        value, depth = stack.pop()
+        if isinstance(value, (dict, list)):
+            if depth > JSON_DEPTH_LIMIT:
+                raise CaseFormatError(field, source, f"not usable JSON: nested more than {JSON_DEPTH_LIMIT} deep")
+            stack.extend((v, depth + 1) for v in (value.values() if isinstance(value, dict) else value))
 
 
 def _check_duplicates(value: Any, path: str) -> None:
@@ -129,24 +163,51 @@ def load_domain(name: str, base_dir: Path | None = None) -> Domain:
     >>> load_domain("default_domain").name
     'home'
     """
+    return _load_domain(name, base_dir, ())
+
+
+EXTENDS_LIMIT = 16
+"""Longest chain of ``extends`` (a domain extending a domain extending ...)."""
+
+_SHIPPED = re.compile(r"[A-Za-z0-9_-]{1,100}")
+"""What a shipped domain's name looks like (so a name never reaches outside the shipped folder)."""
+
+
+def _load_domain(name: Any, base_dir: Path | None, chain: tuple[str, ...]) -> Domain:
+    """``load_domain``, with the chain of domains that extend this one (to reject a cycle)."""
+    field = "domain"
+    if not isinstance(name, str):
+        raise DomainError("domain.extends" if chain else field, name,
+                          "must be a shipped domain's name or the path of a .json domain file")
     name = DOMAIN_ALIASES.get(name, name)
     if name.endswith(".json"):
         path = Path(name) if base_dir is None or Path(name).is_absolute() else base_dir / name
-        return _domain_from_data(read_json(path, "domain"), str(path), base_dir=path.parent)
+        key = os.path.abspath(path)
+        _check_chain(key, chain, name)
+        return _domain_from_data(read_json(path, field), str(path), path.parent, chain + (key,))
     resource = resources.files("tabula.domains") / f"{name}.json"
-    if not resource.is_file():
-        raise DomainError("domain", name, f"unknown domain; known: {', '.join(available_domains())}")
-    return _domain_from_data(parse_json_text(resource.read_text(encoding="utf-8"), name, "domain"), name)
+    if not _SHIPPED.fullmatch(name) or not resource.is_file():
+        raise DomainError(field, name, f"unknown domain; known: {', '.join(available_domains())}")
+    _check_chain(name, chain, name)
+    text = resource.read_text(encoding="utf-8")
+    return _domain_from_data(parse_json_text(text, name, "domain"), name, None, chain + (name,))
 
 
-def _domain_from_data(data: Any, source: str, base_dir: Path | None = None) -> Domain:
+def _check_chain(key: str, chain: tuple[str, ...], name: str) -> None:
+    if key in chain:
+        raise DomainError("domain.extends", name, "extends forms a cycle (a domain cannot extend itself)")
+    if len(chain) >= EXTENDS_LIMIT:
+        raise DomainError("domain.extends", name, f"more than {EXTENDS_LIMIT} domains extend one another")
+
+
+def _domain_from_data(data: Any, source: str, base_dir: Path | None, chain: tuple[str, ...]) -> Domain:
     if not isinstance(data, dict):
         raise DomainError("domain", source, "a domain file must hold a JSON object")
     _check_duplicates(data, "domain")
     data = dict(data)
     parent = data.pop("extends", None)
     if parent is not None:
-        base = load_domain(parent, base_dir).model_dump(mode="json")
+        base = _load_domain(parent, base_dir, chain).model_dump(mode="json")
         for key, value in base.items():
             if key not in ("name", "description"):
                 data.setdefault(key, value)
@@ -208,7 +269,7 @@ def _legacy_case(data: dict, name: str, base_dir: Path | None = None) -> Case:
         if not isinstance(region, dict):
             raise CaseFormatError(where, region, "must be an object")
         _check_duplicates(region, where)
-        objects = tuple(_legacy_object(o, f"{where}.objects[{i}]") for i, o in enumerate(region.get("objects", [])))
+        objects = tuple(_legacy_object(o, f"{where}.objects[{i}]") for i, o in enumerate(_objects(region, where)))
         regions.append(_build(Region, where, WorldError, name=region.get("name", key), objects=objects))
     world = _build(World, "world", WorldError, regions=tuple(regions))
 
@@ -224,7 +285,8 @@ def _legacy_case(data: dict, name: str, base_dir: Path | None = None) -> Case:
     for i, (utterance, sketch) in enumerate(zip(utterances, sketches)):
         if not isinstance(utterance, str):
             raise CaseFormatError(f"nl[{i}]", utterance, "must be a string")
-        recordings.append(Recording(utterance=utterance, sketch=_legacy_sketch(sketch, f"trajectories[{i}]")))
+        recordings.append(_build(Recording, f"nl[{i}]", InputError, utterance=utterance,
+                                 sketch=_legacy_sketch(sketch, f"trajectories[{i}]")))
 
     penalties_data = _require(data, "penalties", dict)
     penalties = {}
@@ -236,8 +298,16 @@ def _legacy_case(data: dict, name: str, base_dir: Path | None = None) -> Case:
     domain = load_domain(domain_name, base_dir) if domain_name else load_domain("home")
     return _build(
         Case, "", InputError, name=name, domain=domain, world=world, recordings=tuple(recordings),
-        penalties=Penalties(**penalties),
+        penalties=_build(Penalties, "penalties", InputError, **penalties),
     )
+
+
+def _objects(container: dict, where: str) -> list:
+    """The ``objects`` list of a region or object (``[]`` when absent); anything but a list is an error."""
+    objects = container.get("objects", [])
+    if not isinstance(objects, list):
+        raise CaseFormatError(f"{where}.objects", objects, "must be a list of objects")
+    return objects
 
 
 def _penalty(value: Any, where: str) -> int:
@@ -253,7 +323,7 @@ def _native_penalties(data: dict) -> Penalties:
     for key, value in data.items():
         if key not in known:
             raise CaseFormatError(f"penalties.{key}", value, f"unknown penalty; known: {', '.join(known)}")
-    return Penalties(**{key: _penalty(value, f"penalties.{key}") for key, value in data.items()})
+    return _build(Penalties, "penalties", InputError, **{key: _penalty(value, f"penalties.{key}") for key, value in data.items()})
 
 
 def _no_unknown_fields(data: dict, known: set[str], where: str) -> None:
@@ -265,7 +335,7 @@ def _no_unknown_fields(data: dict, known: set[str], where: str) -> None:
 def _legacy_object(obj: Any, where: str) -> WorldObject:
     if not isinstance(obj, dict) or not isinstance(obj.get("name"), str):
         raise CaseFormatError(where, obj, "an object needs a 'name' string")
-    children = tuple(_legacy_object(o, f"{where}.objects[{i}]") for i, o in enumerate(obj.get("objects", [])))
+    children = tuple(_legacy_object(o, f"{where}.objects[{i}]") for i, o in enumerate(_objects(obj, where)))
     return _build(WorldObject, where, WorldError, name=obj["name"], objects=children)
 
 
@@ -290,8 +360,8 @@ def _legacy_sketch(sketch: Any, where: str) -> RegionSketch:
         wid = cmd.get("_id")
         if wid is not None and (isinstance(wid, bool) or not isinstance(wid, int)):
             raise CaseFormatError(f"{at}._id", wid, "must be an integer")
-        points.append(SketchPoint(region=region, waypoint_id=wid))
-    return RegionSketch(points=tuple(points))
+        points.append(_build(SketchPoint, at, SketchError, region=region, waypoint_id=wid))
+    return _build(RegionSketch, where, SketchError, points=tuple(points))
 
 
 def _native_case(data: dict, name: str, base_dir: Path | None) -> Case:
@@ -310,11 +380,12 @@ def _native_case(data: dict, name: str, base_dir: Path | None) -> Case:
             region = {"name": region}
         if not isinstance(region, dict):
             raise CaseFormatError(where, region, "must be an object or a region name")
-        if region.get("name") in seen:
-            raise WorldError(f"{where}.name", region.get("name"), "duplicate region name")
-        seen.add(region.get("name"))
+        label = region.get("name")
+        if isinstance(label, str) and label in seen:
+            raise WorldError(f"{where}.name", label, "duplicate region name")
+        seen.add(label if isinstance(label, str) else "")
         region = dict(region)
-        region["objects"] = tuple(_native_object(o, f"{where}.objects[{j}]") for j, o in enumerate(region.get("objects", [])))
+        region["objects"] = tuple(_native_object(o, f"{where}.objects[{j}]") for j, o in enumerate(_objects(region, where)))
         regions.append(_build(Region, where, WorldError, **region))
     world = _build(World, "world", WorldError, regions=tuple(regions))
     recordings_data = _require(data, "recordings", list)
@@ -324,7 +395,8 @@ def _native_case(data: dict, name: str, base_dir: Path | None) -> Case:
     penalties = _native_penalties(_require(data, "penalties", dict)) if "penalties" in data else Penalties()
     map_ref = _build(MapRef, "map", InputError, **_require(data, "map", dict)) if "map" in data else None
     if map_ref is not None and base_dir is not None and not Path(map_ref.image).is_absolute():
-        map_ref = map_ref.model_copy(update={"image": str((base_dir / map_ref.image).resolve())})  # relative to the case
+        # relative to the case file; no file system access here (a loop or a long name is the reader's error)
+        map_ref = map_ref.model_copy(update={"image": os.path.abspath(base_dir / map_ref.image)})
     return _build(
         Case, "", InputError, name=data.get("name", name), domain=domain, world=world, recordings=recordings,
         penalties=penalties, map=map_ref,
@@ -337,7 +409,7 @@ def _native_object(obj: Any, where: str) -> WorldObject:
     if not isinstance(obj, dict):
         raise CaseFormatError(where, obj, "must be an object or an object name")
     obj = dict(obj)
-    obj["objects"] = tuple(_native_object(o, f"{where}.objects[{i}]") for i, o in enumerate(obj.get("objects", [])))
+    obj["objects"] = tuple(_native_object(o, f"{where}.objects[{i}]") for i, o in enumerate(_objects(obj, where)))
     return _build(WorldObject, where, WorldError, **obj)
 
 
@@ -356,14 +428,17 @@ def _native_recording(rec: Any, where: str) -> Recording:
             if not isinstance(r, str) or not r:
                 raise SketchError(f"{where}.sketch[{j}]", r, "must be a region name")
         ids: dict[str, int] = {}
-        points = tuple(SketchPoint(region=r, waypoint_id=ids.setdefault(r, len(ids))) for r in sketch)
-        return Recording(utterance=utterance, sketch=RegionSketch(points=points))
+        points = tuple(_build(SketchPoint, f"{where}.sketch[{j}]", SketchError, region=r,
+                              waypoint_id=ids.setdefault(r, len(ids))) for j, r in enumerate(sketch))
+        sketch_model = _build(RegionSketch, f"{where}.sketch", SketchError, points=points)
+        return _build(Recording, where, InputError, utterance=utterance, sketch=sketch_model)
     _no_unknown_fields(sketch, {"polyline"}, f"{where}.sketch")
     polyline = _require(sketch, "polyline", list, f"{where}.sketch")
     if not polyline:
         raise SketchError(f"{where}.sketch.polyline", [], "empty sketch: a polyline needs at least one point")
     points = tuple(_point(p, f"{where}.sketch.polyline[{i}]") for i, p in enumerate(polyline))
-    return Recording(utterance=utterance, sketch=PolylineSketch(points=points))
+    sketch_model = _build(PolylineSketch, f"{where}.sketch.polyline", SketchError, points=points)
+    return _build(Recording, where, InputError, utterance=utterance, sketch=sketch_model)
 
 
 def _point(value: Any, where: str) -> tuple[float, float]:
@@ -372,4 +447,6 @@ def _point(value: Any, where: str) -> tuple[float, float]:
     ok = ok and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in value)
     if not ok:
         raise SketchError(where, value, "a point is [x, y] in metres")
+    if not all(abs(c) <= COORDINATE_LIMIT for c in value):  # compared as numbers: no float overflow
+        raise SketchError(where, value, f"a coordinate must be a finite number of metres, at most {COORDINATE_LIMIT:g} in size")
     return (float(value[0]), float(value[1]))

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, StrictInt
 
+from tabula.model.case import Utterance
 from tabula.model.domain import Frozen
 from tabula.model.hints import ActionCall
+from tabula.model.names import Name
 from tabula.model.trace import GroundAction
 
 __all__ = ["ProgramState", "Transition", "RecordingPart", "Program", "START"]
@@ -26,43 +28,43 @@ START = "start"
 class ProgramState(Frozen):
     """A visit: the robot moves to ``location`` and performs ``actions`` in order."""
 
-    id: str
-    location: str
+    id: Name
+    location: Name
     actions: tuple[GroundAction, ...] = ()
-    recording: int = Field(ge=-1)  # -1 for the start state
+    recording: StrictInt = Field(ge=-1)  # -1 for the start state
 
 
 class Transition(Frozen):
     """A step from one state to the next, guarded by ``event`` when it has one."""
 
-    source: str
-    target: str
+    source: Name
+    target: Name
     event: ActionCall | None = None
 
 
 class RecordingPart(Frozen):
     """What one recording contributed: its visits in order and how they connect."""
 
-    index: int = Field(ge=0)
+    index: StrictInt = Field(ge=0)
     kind: Literal["main", "branch"]
-    start: str  # the sketch's start point ("from")
-    source: str  # the state it hangs from
+    start: Name  # the sketch's start point ("from")
+    source: Name  # the state it hangs from
     trigger: ActionCall | None = None
-    visits: tuple[str, ...]  # state ids of its first visits, in trace order
-    loop_to: str | None = None  # state id the lasso closes at
-    rejoins: str | None = None  # state id of an earlier recording its last move enters
-    returns_to: str | None = None  # state id of an earlier recording at the place its last visit is
-    utterance: str = ""
+    visits: tuple[Name, ...]  # state ids of its first visits, in trace order
+    loop_to: Name | None = None  # state id the lasso closes at
+    rejoins: Name | None = None  # state id of an earlier recording its last move enters
+    returns_to: Name | None = None  # state id of an earlier recording at the place its last visit is
+    utterance: Utterance = ""
 
 
 class Program(Frozen):
     """A program automaton; :mod:`tabula.program` builds, renders and simulates it."""
 
-    domain: str
+    domain: Name
     states: tuple[ProgramState, ...]
     transitions: tuple[Transition, ...]
     recordings: tuple[RecordingPart, ...]
-    initial: str = START
+    initial: Name = START
 
     def state(self, state_id: str) -> ProgramState:
         for s in self.states:

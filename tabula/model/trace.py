@@ -6,6 +6,7 @@ from pydantic import Field
 
 from tabula.model.domain import Frozen
 from tabula.model.hints import Speech
+from tabula.model.names import Name
 
 __all__ = ["GroundAction", "Trace"]
 
@@ -13,8 +14,8 @@ __all__ = ["GroundAction", "Trace"]
 class GroundAction(Frozen):
     """An action with every argument fixed: entity names, or speech."""
 
-    action: str
-    args: tuple[Speech | str, ...] = ()
+    action: Name
+    args: tuple[Speech | Name, ...] = ()
 
     def __str__(self) -> str:
         shown = [repr(a.text) if isinstance(a, Speech) else a for a in self.args]

@@ -5,14 +5,17 @@ from __future__ import annotations
 from functools import cached_property
 from typing import Iterator, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, StrictBool, model_validator
 
 from tabula.errors import WorldError
 from tabula.model.domain import Frozen
+from tabula.model.names import DEPTH_LIMIT, OBJECT_LIMIT, POLYGON_LIMIT, REGION_LIMIT, Coordinate, Name
 
-__all__ = ["WorldObject", "Region", "World", "Point"]
+__all__ = ["WorldObject", "Region", "World", "Point", "MapPoint"]
 
 Point = tuple[float, float]
+MapPoint = tuple[Coordinate, Coordinate]
+"""A point as read from a file: two finite coordinates in metres."""
 
 
 class WorldObject(Frozen):
@@ -22,18 +25,18 @@ class WorldObject(Frozen):
     or an earlier synthesis run that created it.
     """
 
-    name: str = Field(min_length=1)
-    objects: tuple["WorldObject", ...] = ()
+    name: Name
+    objects: tuple["WorldObject", ...] = Field(default=(), max_length=OBJECT_LIMIT)
     placed_by: Literal["user", "synthesis"] = "user"
 
 
 class Region(Frozen):
     """A labelled region of the map. ``polygon`` (map metres) is optional; ``avoid`` marks a no-go zone."""
 
-    name: str = Field(min_length=1)
-    objects: tuple[WorldObject, ...] = ()
-    polygon: tuple[Point, ...] | None = None
-    avoid: bool = False
+    name: Name
+    objects: tuple[WorldObject, ...] = Field(default=(), max_length=OBJECT_LIMIT)
+    polygon: tuple[MapPoint, ...] | None = Field(default=None, max_length=POLYGON_LIMIT)
+    avoid: StrictBool = False
 
 
 class World(Frozen):
@@ -47,16 +50,30 @@ class World(Frozen):
     (True, 'car')
     """
 
-    regions: tuple[Region, ...] = ()
+    regions: tuple[Region, ...] = Field(default=(), max_length=REGION_LIMIT)
 
     @model_validator(mode="after")
     def _unique_names(self) -> "World":
+        self._check_limits()
         seen: set[str] = set()
         for name, _ in self._walk():
             if name in seen:
                 raise WorldError("regions", name, "duplicate name in the world (regions and objects share one namespace)")
             seen.add(name)
         return self
+
+    def _check_limits(self) -> None:
+        """At most :data:`OBJECT_LIMIT` objects, nested at most :data:`DEPTH_LIMIT` deep (without recursion)."""
+        stack: list[tuple[Region | WorldObject, int]] = [(r, 0) for r in self.regions]
+        count = 0
+        while stack:
+            node, depth = stack.pop()
+            if depth > DEPTH_LIMIT:
+                raise WorldError("regions", node.name, f"objects nested more than {DEPTH_LIMIT} deep")
+            count += len(node.objects)
+            if count > OBJECT_LIMIT:
+                raise WorldError("regions", count, f"more than {OBJECT_LIMIT} objects in the world")
+            stack.extend((o, depth + 1) for o in node.objects)
 
     def _walk(self) -> Iterator[tuple[str, str | None]]:
         """(name, container) for every region and object, depth first, in document order."""

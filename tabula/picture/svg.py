@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 
+from tabula.model.names import shown
 from tabula.picture.scene import Circle, Colour, Item, Poly, Raster, Rect, Scene, Text
 from tabula.picture.text import SCALE, bold_stroke, font, halo_radius, text_width
 
@@ -37,6 +38,9 @@ def _hex(c: Colour) -> str:
 
 
 def _esc(text: str) -> str:
+    """``text`` for SVG text or an attribute: markup escaped, and characters XML 1.0 forbids (control
+    characters, U+FFFE, U+FFFF, lone surrogates) shown escaped (``\\x1b``), so every output parses."""
+    text = shown(text).replace("\ufffe", "\ufffd").replace("\uffff", "\ufffd")
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&quot;")
 
 

@@ -10,6 +10,7 @@ returns of a branch to an earlier state, so a return is not printed.
 from __future__ import annotations
 
 from tabula.model import ActionCall, GroundAction, Speech
+from tabula.model.names import shown
 from tabula.model.program import Program, RecordingPart
 
 __all__ = ["render_legacy"]
@@ -17,17 +18,17 @@ __all__ = ["render_legacy"]
 
 def _param(arg: Speech | str | None) -> str:
     if isinstance(arg, Speech):
-        return f"Param:\nspeech: {arg.text}"
+        return f"Param:\nspeech: {arg.text}"  # shown through repr() in the list: escaped
     return f"Param:\n{arg}"
 
 
 def _action(action: GroundAction | ActionCall, label: str = "ACTION") -> str:
     params = [_param(a) for a in action.args]  # type: ignore[arg-type]
-    return f"{label}: {action.action} : {params!s}"
+    return f"{label}: {shown(action.action)} : {params!s}"
 
 
 def _location(program: Program, state_id: str | None) -> str:
-    return program.state(state_id).location if state_id else ""
+    return shown(program.state(state_id).location) if state_id else ""
 
 
 def _recording(program: Program, part: RecordingPart) -> list[str]:
@@ -36,7 +37,7 @@ def _recording(program: Program, part: RecordingPart) -> list[str]:
     if part.kind == "main":
         lines.append(f"init: {_location(program, first)}")
     else:
-        lines.append(f"from: {part.start}")
+        lines.append(f"from: {shown(part.start)}")
     if part.trigger is not None:
         lines.append(f"branch condition: {_action(part.trigger, 'ACTION (trigger)')}")
     if part.trigger is not None or part.kind == "branch":

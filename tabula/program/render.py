@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 
 from tabula.model import ActionCall, GroundAction, Speech
+from tabula.model.names import shown
 from tabula.model.program import START, Program
 
 __all__ = [
@@ -21,8 +22,8 @@ PROGRAM_FORMAT = "tabula-program/1"
 
 def describe_action(action: GroundAction | ActionCall) -> str:
     """``put(groceries, cabinets)``, ``say("hello")``."""
-    args = [json.dumps(a.text) if isinstance(a, Speech) else str(a) for a in action.args]  # type: ignore[union-attr]
-    return f"{action.action}({', '.join(args)})"
+    args = [json.dumps(a.text) if isinstance(a, Speech) else shown(str(a)) for a in action.args]  # type: ignore[union-attr]
+    return f"{shown(action.action)}({', '.join(args)})"
 
 
 def describe_event(event: ActionCall | None) -> str:
@@ -31,7 +32,7 @@ def describe_event(event: ActionCall | None) -> str:
         return ""
     if event.args and all(isinstance(a, Speech) for a in event.args):
         return "hear " + " ".join(json.dumps(a.text) for a in event.args)  # type: ignore[union-attr]
-    name = event.action.removeprefix("when_")
+    name = shown(event.action.removeprefix("when_"))
     return name if not event.args else describe_action(event)
 
 
@@ -72,7 +73,9 @@ def program_from_json(text: str) -> Program:
 
 
 def _dot_id(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    """A DOT quoted string (an id or a label) showing ``text`` literally: ``\\`` and ``"`` escaped, a line
+    break as graphviz's ``\\n``, other control characters shown escaped (graphviz reads any output)."""
+    return '"' + _escape_label(text) + '"'
 
 
 def render_dot(program: Program) -> str:
@@ -83,8 +86,8 @@ def render_dot(program: Program) -> str:
         if s.id == START:
             lines.append(f"  {_dot_id(s.id)} [shape=circle, label={_dot_id('start: ' + s.location)}];")
             continue
-        body = "\\n".join([s.location, *(f"{i}. {describe_action(a)}" for i, a in enumerate(s.actions, 1))])
-        lines.append(f"  {_dot_id(s.id)} [label=\"{_escape_label(body)}\"];")
+        body = "\n".join([s.location, *(f"{i}. {describe_action(a)}" for i, a in enumerate(s.actions, 1))])
+        lines.append(f"  {_dot_id(s.id)} [label={_dot_id(body)}];")
     for t in program.transitions:
         label = describe_event(t.event)
         attrs = f" [label={_dot_id(label)}]" if label else ""
@@ -94,12 +97,13 @@ def render_dot(program: Program) -> str:
 
 
 def _escape_label(text: str) -> str:
-    return text.replace('"', '\\"')
+    lines = text.split("\n")
+    return "\\n".join(shown(line).replace("\\", "\\\\").replace('"', '\\"') for line in lines)
 
 
 def render_text(program: Program) -> str:
     """A readable listing: per recording, its visits with actions and where each goes next."""
-    names = {s.id: f"{s.location}" for s in program.states}
+    names = {s.id: shown(s.location) for s in program.states}
     lines: list[str] = []
     for part in program.recordings:
         head = "main program" if part.kind == "main" else f"branch {part.index} from {names[part.source]}"
@@ -112,7 +116,7 @@ def render_text(program: Program) -> str:
         for n, state_id in enumerate(part.visits, 1):
             state = program.state(state_id)
             acts = "; ".join(describe_action(a) for a in state.actions) or "(nothing)"
-            lines.append(f"  {n}. at {state.location}: {acts}")
+            lines.append(f"  {n}. at {shown(state.location)}: {acts}")
         if part.loop_to:
             lines.append(f"  then repeat from {names[part.loop_to]}")
         elif part.rejoins or part.returns_to:

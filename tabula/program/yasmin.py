@@ -20,6 +20,7 @@ import re
 import xml.etree.ElementTree as ET
 
 from tabula.model import ActionCall, Speech
+from tabula.model.names import shown
 from tabula.model.program import Program
 from tabula.program.simulate import event_token
 
@@ -28,6 +29,12 @@ __all__ = ["FINISHED", "render_yasmin", "outcome_names", "YASMIN_MODULE", "YASMI
 FINISHED = "finished"
 YASMIN_MODULE = "tabula_yasmin.states"
 YASMIN_CLASS = "VisitState"
+
+
+def _xml(text: str) -> str:
+    """``text`` fit for an XML 1.0 attribute: characters XML forbids (most control characters, U+FFFE,
+    U+FFFF, lone surrogates) and line breaks shown escaped (``\\x1b``); ElementTree escapes the rest."""
+    return shown(text).replace("\ufffe", "\ufffd").replace("\uffff", "\ufffd")
 
 
 def _slug(text: str) -> str:
@@ -54,29 +61,29 @@ def outcome_names(program: Program) -> dict[int, str]:
 
 def render_yasmin(program: Program) -> str:
     """The program as YASMIN-style XML (deterministic: states and transitions in program order)."""
-    root = ET.Element("StateMachine", {"outcomes": FINISHED, "start_state": program.initial,
-                                       "domain": program.domain})
+    root = ET.Element("StateMachine", {"outcomes": FINISHED, "start_state": _xml(program.initial),
+                                       "domain": _xml(program.domain)})
     names = outcome_names(program)
     for state in program.states:
         outs = [i for i, t in enumerate(program.transitions) if t.source == state.id]
         unguarded = [i for i in outs if program.transitions[i].event is None]
         outcomes = [names[i] for i in outs] + ([] if unguarded else [FINISHED])
         elem = ET.SubElement(root, "State", {
-            "name": state.id, "type": "py", "module": YASMIN_MODULE, "class": YASMIN_CLASS,
-            "location": state.location, "recording": str(state.recording), "outcomes": " ".join(outcomes),
+            "name": _xml(state.id), "type": "py", "module": YASMIN_MODULE, "class": YASMIN_CLASS,
+            "location": _xml(state.location), "recording": str(state.recording), "outcomes": " ".join(outcomes),
         })
         for action in state.actions:
-            attrs = {"name": action.action}
+            attrs = {"name": _xml(action.action)}
             for n, arg in enumerate(action.args):
-                attrs[f"arg{n}"] = arg.text if isinstance(arg, Speech) else arg
+                attrs[f"arg{n}"] = _xml(arg.text if isinstance(arg, Speech) else arg)
                 if isinstance(arg, Speech):
                     attrs[f"arg{n}_kind"] = "speech"
             ET.SubElement(elem, "Action", attrs)
         for i in outs:
             t = program.transitions[i]
-            attrs = {"from": names[i], "to": t.target}
+            attrs = {"from": names[i], "to": _xml(t.target)}
             if t.event is not None:
-                attrs["event"] = event_token(t.event)
+                attrs["event"] = _xml(event_token(t.event))
             ET.SubElement(elem, "Transition", attrs)
         if not unguarded:
             ET.SubElement(elem, "Transition", {"from": FINISHED, "to": FINISHED})

@@ -169,7 +169,7 @@ class _Exporter:
                 options.append(f"  :: d_step {{ pos == {p.id} -> {self.step_body(p.id, q, kmax)} }}"
                             f"  /* {_comment(self.describe(p.id))} -> {_comment(self.describe(q))} */")
         lines = [
-            f"/* Tabula program exported for SPIN: domain {self.domain.name}, {len(steps.positions)} positions */",
+            f"/* Tabula program exported for SPIN: domain {_comment(self.domain.name)}, {len(steps.positions)} positions */",
             "/* value codes: " + ", ".join(f"{c}={_comment(v[1])}" for v, c in self.codes.items()) + " */",
             f"{'byte' if len(steps.positions) < 255 else 'short'} pos = {steps.start};",
             "bool bad = 0;",
@@ -177,7 +177,7 @@ class _Exporter:
         kind = "byte" if len(self.codes) < 255 else "short"
         init = steps.initial_robot_state()
         for i, (v, value) in enumerate(zip(self.domain.state, init)):
-            lines.append(f"{kind} {self.var(i)} = {self.code(value)};  /* {v.name} */")
+            lines.append(f"{kind} {self.var(i)} = {self.code(value)};  /* {_comment(v.name)} */")
         for n in sorted(self.history):
             for d in range(1, self.history[n] + 1):
                 lines.append(f"bool h{n}_{d} = 0;")
@@ -225,9 +225,17 @@ class _Exporter:
         return "; ".join(parts)
 
 
+_COMMENT_SAFE = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789 _-.,:;()[]=!&|+<>'")
+"""Characters a comment may show as they are: nothing that could end the comment (``*/``), continue a line
+(``\\``), start a preprocessor directive or string, or break the line."""
+
+
 def _comment(value) -> str:
+    """Text for inside a Promela comment: any character outside a small safe set is written ``%XX`` (its
+    UTF-8 bytes), so no name can end the comment or reach the C code SPIN generates."""
     text = repr(value) if not isinstance(value, str) else value
-    return text.replace("*/", "* /").replace("\n", " ")
+    return "".join(ch if ch in _COMMENT_SAFE else "".join(f"%{b:02X}" for b in ch.encode("utf-8", "replace"))
+                   for ch in text)
 
 
 def export_promela(steps: StepGraph, properties: Sequence[Property] = (), *, world: World | None = None,
@@ -266,7 +274,8 @@ def run_spin(model: PromelaModel, claims: Sequence[str] | None = None, *, workdi
 
 def _run(argv: list, cwd: str, timeout: float, what: str, check: bool = True) -> str:
     try:
-        done = subprocess.run(argv, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+        done = subprocess.run(argv, cwd=cwd, stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                              errors="replace", timeout=timeout)  # a list, never a shell
     except (OSError, subprocess.TimeoutExpired) as exc:
         raise SpinError(f"{what}: {exc}") from None
     if check and done.returncode != 0:

@@ -10,6 +10,7 @@ import shlex
 from typing import Sequence
 
 from tabula.model import Domain
+from tabula.model.names import shown
 from tabula.program.simulate import RobotState, event_token, show_value
 from tabula.verify.configs import PathStep
 from tabula.verify.ltl import PropertyResult
@@ -19,7 +20,7 @@ __all__ = ["render_report", "describe_steps", "simulate_command"]
 
 
 def _changes(domain: Domain, before: RobotState, after: RobotState) -> str:
-    return ", ".join(f"{v.name}={show_value(b)}" for v, a, b in zip(domain.state, before, after) if a != b)
+    return ", ".join(f"{v.name}={shown(show_value(b))}" for v, a, b in zip(domain.state, before, after) if a != b)
 
 
 def describe_steps(steps: Sequence[PathStep], domain: Domain, loop_start: int | None = None) -> list[str]:
@@ -28,35 +29,39 @@ def describe_steps(steps: Sequence[PathStep], domain: Domain, loop_start: int | 
     previous = None
     for st in steps:
         p = st.position
-        event = f"on {event_token(p.event)}" if p.event is not None else ""
+        event = f"on {shown(event_token(p.event))}" if p.event is not None else ""
         if previous is None:
-            state = ", ".join(f"{v.name}={show_value(x)}" for v, x in zip(domain.state, st.robot))
+            state = ", ".join(f"{v.name}={shown(show_value(x))}" for v, x in zip(domain.state, st.robot))
         else:
             state = _changes(domain, previous, st.robot)
         mark = "->" if loop_start is not None and st.index == loop_start else "  "
-        failed = f"  !! precondition fails: {'; '.join(st.failed)}" if st.failed else ""
-        lines.append(f"   {mark}{st.index:3}  {p.describe():<34} {event:<16} at {p.location:<20} {state}{failed}".rstrip())
+        failed = f"  !! precondition fails: {shown('; '.join(st.failed))}" if st.failed else ""
+        lines.append(f"   {mark}{st.index:3}  {shown(p.describe()):<34} {event:<16} at {shown(p.location):<20} "
+                     f"{state}{failed}".rstrip())
         previous = st.robot
     return lines
 
 
 def simulate_command(source: str, events: Sequence[str], steps: int) -> str:
-    """The ``tabula simulate`` command line that follows a run of the program in ``source``."""
+    """The ``tabula simulate`` command line that follows a run of the program in ``source``.
+
+    The script is written ``--events=...`` so that a script starting with ``-`` (nothing happens) is not
+    read as an option; a source or script that holds a line break is shown escaped (one line, always)."""
     script = ",".join(events)
     parts = ["tabula", "simulate", shlex.quote(source)]
     if script:
-        parts += ["--events", shlex.quote(script)]
+        parts.append(shlex.quote(f"--events={script}"))
     parts += ["--steps", str(steps)]
-    return " ".join(parts)
+    return shown(" ".join(parts))
 
 
 def _structure_lines(report: VerificationReport, regions_checked: bool) -> list[str]:
     checks = "every state reachable, no dead end" + (", every sketched region visited" if regions_checked else "")
     lines = [f"structure: {'ok (' + checks + ')' if not report.errors else 'FAILS'}"]
-    lines += [f"  error: {f.message}" for f in report.errors]
+    lines += [f"  error: {shown(f.message)}" for f in report.errors]
     lines.append("determinism: " + ("ok" if not report.warnings else
                                     "warning (nondeterminism is reported, not a failure)"))
-    lines += [f"  warning: {f.message}" for f in report.warnings]
+    lines += [f"  warning: {shown(f.message)}" for f in report.warnings]
     return lines
 
 
@@ -65,17 +70,17 @@ def _safety_lines(report: VerificationReport, source: str, domain: Domain) -> li
         return ["safety: ok (every precondition holds on every run, loops and branches included)"]
     lines = ["safety: FAILS"]
     for v in report.safety.violations:
-        lines.append(f"  {v.message}; a run that gets there:")
+        lines.append(f"  {shown(v.message)}; a run that gets there:")
         lines += describe_steps(v.path, domain)
         lines.append(f"  reproduce: {simulate_command(source, v.events, len(v.path) - 1)}")
     return lines
 
 
 def _property_lines(n: int, r: PropertyResult, source: str, domain: Domain) -> list[str]:
-    cx = r.counterexample
+    cx, text = r.counterexample, shown(r.property.text)
     if cx is None:
-        return [f"property {n}: {r.property.text}: holds"]
-    return [f"property {n}: {r.property.text}: FAILS",
+        return [f"property {n}: {text}: holds"]
+    return [f"property {n}: {text}: FAILS",
             f"  counterexample (from step {cx.loop_start} on, the steps marked -> repeat forever):",
             *describe_steps(cx.steps, domain, cx.loop_start),
             f"  reproduce: {simulate_command(source, cx.events, cx.sim_steps)}"]
@@ -85,7 +90,7 @@ def render_report(report: VerificationReport, source: str, *, regions_checked: b
     """The text of ``tabula verify``: ``source`` names the input; ``regions_checked`` says whether sketches
     were known; ``spin_agrees`` adds the line saying SPIN's verdicts were the same."""
     program, domain = report.program, report.configs.steps.domain
-    lines = [f"{source}: program with {len(program.states)} states, {len(program.transitions)} transitions "
+    lines = [f"{shown(source)}: program with {len(program.states)} states, {len(program.transitions)} transitions "
              f"({len(report.configs)} robot configurations)"]
     lines += _structure_lines(report, regions_checked)
     lines += _safety_lines(report, source, domain)

@@ -15,6 +15,7 @@ from tabula.model.program import Program
 from tabula.program.simulate import StepGraph
 from tabula.verify.configs import ConfigGraph
 from tabula.verify.ltl import Property, PropertyResult, check_property, known_names, parse_property
+from tabula.verify.ltl.parser import known_events
 from tabula.verify.safety import SafetyResult, check_safety
 from tabula.verify.structure import Finding, check_structure
 
@@ -72,8 +73,8 @@ class VerificationReport:
 def parse_properties(texts: Iterable[str | Property], program: Program, domain: Domain,
                      world: World | None = None) -> tuple[Property, ...]:
     """Parse property texts (all of them, before checking any); names are checked against the program's."""
-    names = known_names(program, domain, world)
-    return tuple(t if isinstance(t, Property) else parse_property(t, domain, names) for t in texts)
+    names, events = known_names(program, domain, world), known_events(program)
+    return tuple(t if isinstance(t, Property) else parse_property(t, domain, names, events) for t in texts)
 
 
 def verify_program(

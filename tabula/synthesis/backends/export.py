@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from tabula.errors import BackendError, InputError
 from tabula.synthesis.backends.base import hint_text
-from tabula.synthesis.backends.smtlib import SmtLibSink
+from tabula.synthesis.backends.smtlib import SmtLibSink, comment_text
 from tabula.synthesis.bounded.analysis import Analysis, analyse
 from tabula.synthesis.bounded.encoding import Encoding
 from tabula.synthesis.bounded.pb import Formula
@@ -69,7 +69,7 @@ def _header(problem: TraceProblem, analysis: Analysis, N: int, title: str, expec
         "candidates (g: action), in tie-breaking order:",
     ]
     lines += [f"  {g}: {p.candidates[g].action}" for g in analysis.reachable]
-    return [f"{comment} {line}" if line else comment for line in lines]
+    return [f"{comment} {comment_text(line)}" if line else comment for line in lines]
 
 
 def _expectation(expected: Optimum | None) -> str:
@@ -87,7 +87,7 @@ def smt2_text(problem: TraceProblem, N: int | None = None, *, title: str = "", e
         expected = (cost, length)
     sink = SmtLibSink()
     if analysis.reason:
-        body = f"; infeasible before encoding: {analysis.reason}\n(assert false)\n(check-sat)\n"
+        body = f"; infeasible before encoding: {comment_text(analysis.reason)}\n(assert false)\n(check-sat)\n"
         return "\n".join(_header(problem, analysis, N, title, (None, None), ";")) + "\n" + body
     enc = Encoding(problem, analysis, N, Formula(sink, problem))
     lines = _header(problem, analysis, N, title, expected, ";")
@@ -120,7 +120,7 @@ def cpsat_text(problem: TraceProblem, N: int | None = None, *, title: str = "", 
         x = model.new_bool_var("infeasible")
         model.add_bool_or([x])
         model.add_bool_or([~x])
-        return "\n".join(header) + f"\n# infeasible before encoding: {analysis.reason}\n" + str(model.proto)
+        return "\n".join(header) + f"\n# infeasible before encoding: {comment_text(analysis.reason)}\n" + str(model.proto)
     run = CpSatRun(problem, analysis, N, False, workers=1, seed=0)
     M = run.encoding.max_length + 1
     header.append(f"# objective = cost * {M} + length")

@@ -12,12 +12,24 @@ from typing import Sequence
 
 from tabula.synthesis.bounded.pb import BaseSink, normalize
 
-__all__ = ["SmtLibSink", "symbol"]
+__all__ = ["SmtLibSink", "comment_text", "symbol"]
+
+
+_SYMBOL_SAFE = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789 _-.,:;()[]{}=!?<>+*/#@$%&'~^")
+"""Characters a quoted symbol keeps: printable ASCII but ``|`` and ``\\`` (SMT-LIB forbids them inside bars);
+every other character, NUL and line breaks included, becomes ``?``."""
 
 
 def symbol(name: str) -> str:
-    """An SMT-LIB symbol for ``name`` (quoted with bars; bars and backslashes are not allowed inside)."""
-    return "|" + name.replace("|", "!").replace("\\", "/") + "|"
+    """A quoted SMT-LIB symbol showing ``name`` (characters outside printable ASCII, bars and backslashes
+    replaced by ``?``). Distinct variables stay distinct because their names end in the variable's number."""
+    return "|" + "".join(ch if ch in _SYMBOL_SAFE else "?" for ch in name) + "|"
+
+
+def comment_text(text: str) -> str:
+    """``text`` for an SMT-LIB (or any ``;``/``#``) comment line: every character outside printable ASCII
+    becomes ``?``, so no name can end the comment line and start a command."""
+    return "".join(ch if " " <= ch <= "~" else "?" for ch in text)
 
 
 class SmtLibSink(BaseSink):
@@ -43,7 +55,7 @@ class SmtLibSink(BaseSink):
         return self.names[lit] if lit > 0 else f"(not {self.names[-lit]})"
 
     def comment(self, text: str) -> None:
-        self.body.append(f"; {text}")
+        self.body.append(f"; {comment_text(text)}")
 
     def clause(self, lits: Sequence[int]) -> None:
         if len(lits) == 1:

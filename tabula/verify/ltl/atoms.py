@@ -1,7 +1,9 @@
 """Atoms as written in a property, resolved against the domain: ``at(kitchen)``, ``var(x = y)``, ``put(_, chest)``.
 
 Names are checked here: an unknown action or state variable, a wrong number of arguments, or (when the
-known places and entities are given) an unknown place or entity is a :class:`PropertyError` at its position.
+known places and entities are given) an unknown place, entity or event is a :class:`PropertyError` at its
+position. A quoted argument of an entity parameter (``grab("groceries")``) names the entity, checked like a
+bare one; a quoted or bare argument of a speech parameter is speech. ``idle()`` is ``idle``.
 """
 
 from __future__ import annotations
@@ -20,10 +22,11 @@ SPECIAL_ATOMS = ("at", "carrying", "var", "event", "waiting", "end")
 class AtomBuilder:
     """Builds the atom of a name and its raw arguments; errors point into the scanner's text."""
 
-    def __init__(self, scan: Scanner, domain: Domain, names: set[str] | None) -> None:
+    def __init__(self, scan: Scanner, domain: Domain, names: set[str] | None, events: set[str] | None = None) -> None:
         self.scan = scan
         self.domain = domain
         self.names = names
+        self.events = events  # event tokens (normal form) the program has; others are checked against the domain
 
     def known(self, name: str, at: int, what: str) -> None:
         """Reject a place or entity outside the known names (when they are known)."""
@@ -34,7 +37,7 @@ class AtomBuilder:
         """The atom ``name(args)`` that starts at ``start`` and ends at the scanner's cursor."""
         text = self.scan.text[start:self.scan.i].strip()
         if name in ("waiting", "end"):
-            if args is not None:
+            if args:
                 self.scan.error(f"{name} takes no arguments", start)
             return Atom(name, text=text)  # type: ignore[arg-type]
         special = {"at": self._at, "carrying": self._carrying, "event": self._event, "var": self._var}.get(name)
@@ -59,7 +62,28 @@ class AtomBuilder:
     def _event(self, args: list[RawArg] | None, start: int, text: str) -> Atom:
         if not args or len(args) != 1:
             self.scan.error("event takes one event: event(approach), event(hear:yes)", start)
-        return Atom("event", token_key(args[0].text), text=text)
+        token = token_key(args[0].text)
+        if self.names is not None and token not in (self.events or set()):
+            self._check_event(token, args[0].at)
+        return Atom("event", token, text=text)
+
+    def _check_event(self, token: str, at: int) -> None:
+        """An event the program does not have must still be one the domain can produce: a trigger's name
+        (``approach`` for ``when_approach``), ``hear:...`` for a trigger that takes speech, with known entities."""
+        head, *rest = token.split(":")
+        triggers = [a for a in self.domain.actions if a.is_trigger]
+        if head == "hear" and any(a.params and all(p.is_speech for p in a.params) for a in triggers):
+            return
+        schema = next((a for a in triggers if a.name.removeprefix("when_") == head or a.name == head), None)
+        if schema is None:
+            known = sorted({"hear:TEXT" if a.params and all(p.is_speech for p in a.params)
+                            else a.name.removeprefix("when_") for a in triggers})
+            self.scan.error(f"unknown event {token!r} (events: {', '.join(known) or 'none in this domain'})", at)
+        if len(rest) != len(schema.params):
+            self.scan.error(f"event {head} takes {len(schema.params)} argument(s), got {len(rest)}", at)
+        for arg in rest:
+            if arg != "_":
+                self.known(arg, at, "entity")
 
     def _var(self, args: list[RawArg] | None, start: int, text: str) -> Atom:
         if not args or len(args) != 1:
@@ -87,7 +111,7 @@ class AtomBuilder:
             actions = ", ".join(a.name for a in d.actions if a.is_command and not a.is_noop)
             self.scan.error(f"unknown action or atom {name!r} (atoms: {', '.join(SPECIAL_ATOMS)}; actions: {actions})",
                             start)
-        if args is None:
+        if args is None or (not args and not schema.params):
             return Atom("action", name, text=text)
         if len(args) != len(schema.params):
             self.scan.error(f"{name} takes {len(schema.params)} argument(s), got {len(args)}", start)
@@ -95,9 +119,9 @@ class AtomBuilder:
         for arg, param in zip(args, schema.params):
             if not arg.quoted and arg.text == "_":
                 bound.append(None)
-            elif param.is_speech or arg.quoted:
+            elif param.is_speech:
                 bound.append(Speech(text=arg.text))
-            else:
+            else:  # an entity, bare or quoted (quotes allow a name with a comma or parenthesis)
                 self.known(arg.text, arg.at, "entity")
                 bound.append(arg.text)
         return Atom("action", name, tuple(bound), text=text)

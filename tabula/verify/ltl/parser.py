@@ -11,13 +11,14 @@ from typing import Callable, Iterable
 
 from tabula.model import Domain, World
 from tabula.model.program import Program
+from tabula.program.simulate import event_token, token_key
 from tabula.verify.ltl.ast import (
     Always, And, Atom, Const, Eventually, Formula, Iff, Implies, Next, Not, Or, Property, Until,
 )
 from tabula.verify.ltl.atoms import AtomBuilder
 from tabula.verify.ltl.lexer import Scanner
 
-__all__ = ["parse_property", "known_names"]
+__all__ = ["parse_property", "known_names", "known_events"]
 
 _PREFIX = (("always", Always), ("[]", Always), ("eventually", Eventually), ("<>", Eventually), ("next", Next))
 
@@ -25,9 +26,9 @@ _PREFIX = (("always", Always), ("[]", Always), ("eventually", Eventually), ("<>"
 class _Parser:
     """One property's grammar, over a :class:`Scanner`; atoms are resolved by an :class:`AtomBuilder`."""
 
-    def __init__(self, text: str, domain: Domain, names: set[str] | None) -> None:
+    def __init__(self, text: str, domain: Domain, names: set[str] | None, events: set[str] | None = None) -> None:
         self.scan = Scanner(text)
-        self.atoms = AtomBuilder(self.scan, domain, names)
+        self.atoms = AtomBuilder(self.scan, domain, names, events)
 
     def parse(self) -> Formula:
         s = self.scan
@@ -99,16 +100,36 @@ class _Parser:
         s = self.scan
         args = None
         if s.opens_arguments():
-            args = s.event_argument() if name == "event" else s.arguments()
+            empty = name not in ("at", "carrying", "var", "event") and self._empty_arguments()  # idle(), waiting()
+            args = [] if empty else s.event_argument() if name == "event" else s.arguments()
         return self.atoms.build(name, args, start)
 
+    def _empty_arguments(self) -> bool:
+        """Consume ``( )`` (an empty argument list, as in ``idle()``) if it comes next."""
+        s = self.scan
+        end = s.i + 1
+        while end < len(s.text) and s.text[end].isspace():
+            end += 1
+        if end < len(s.text) and s.text[end] == ")":
+            s.i = end + 1
+            return True
+        return False
 
-def parse_property(text: str, domain: Domain, names: Iterable[str] | None = None) -> Property:
+
+def parse_property(text: str, domain: Domain, names: Iterable[str] | None = None,
+                   events: Iterable[str] | None = None) -> Property:
     """Parse a property; :class:`~tabula.verify.ltl.lexer.PropertyError` names the position of the first problem.
 
-    ``names``, when given, are the places and entities atoms may mention (others are rejected).
+    ``names``, when given, are the places and entities atoms may mention (others are rejected), and an
+    ``event(...)`` must be one of ``events`` (tokens in normal form) or one the domain's triggers produce.
     """
-    return Property(text, _Parser(text, domain, set(names) if names is not None else None).parse())
+    known = set(names) if names is not None else None
+    return Property(text, _Parser(text, domain, known, set(events or ())).parse())
+
+
+def known_events(program: Program) -> set[str]:
+    """The event tokens (normal form) of the program's transitions."""
+    return {token_key(event_token(t.event)) for t in program.transitions if t.event is not None}
 
 
 def known_names(program: Program, domain: Domain, world: World | None) -> set[str]:
