@@ -15,6 +15,10 @@
   feasible. Found by deletion with the exact A* backend (infeasibility is monotone: a trace meeting a
   set of requirements meets each subset), so the set is minimal, and among sets of at most
   :data:`EXHAUSTIVE_LIMIT` requirements also the smallest.
+* ``cut`` — the re-solves above share one search budget (:class:`SearchBudget`: :data:`FEEDBACK_NODES`
+  A* nodes plus :data:`FEEDBACK_FACTOR` times the nodes synthesis itself used), so feedback costs at most a
+  small multiple of synthesis; when it runs out the remaining checks are skipped and this warning says so.
+  The budget counts nodes, not seconds, so the feedback is the same on every run.
 """
 
 from __future__ import annotations
@@ -30,8 +34,8 @@ from tabula.session import Outcome, Session
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status, SynthesisResult
 
-__all__ = ["FeedbackWarning", "Requirement", "Conflict", "feedback", "guesses", "creations", "conflict", "minimal_conflict",
-           "sketch_tails", "EXHAUSTIVE_LIMIT"]
+__all__ = ["FeedbackWarning", "Requirement", "Conflict", "SearchBudget", "feedback", "guesses", "creations", "conflict",
+           "minimal_conflict", "cut_short", "sketch_tails", "EXHAUSTIVE_LIMIT", "FEEDBACK_NODES", "FEEDBACK_FACTOR"]
 
 EXHAUSTIVE_LIMIT = 6
 """Up to this many requirements, the conflict search also tries every smaller subset (smallest set)."""
@@ -41,7 +45,7 @@ EXHAUSTIVE_LIMIT = 6
 class FeedbackWarning:
     """One piece of feedback. ``kind``: guess, created, nondeterminism, conflict, tail."""
 
-    kind: Literal["guess", "created", "nondeterminism", "conflict", "tail"]
+    kind: Literal["guess", "created", "nondeterminism", "conflict", "tail", "cut"]
     recording: int | None
     message: str
     details: tuple[str, ...] = ()
@@ -68,6 +72,40 @@ class Requirement:
 
 GUESS_NODE_LIMIT = 2000
 """Search nodes allowed per re-solve when looking for equally cheap hole fillings (beyond: undecided)."""
+
+FEEDBACK_NODES = 2000
+"""A* nodes every feedback run may spend, however little search the synthesis needed."""
+FEEDBACK_FACTOR = 4
+"""... plus this many times the A* nodes the synthesis of the session used."""
+
+
+class SearchBudget:
+    """The search work one feedback run may still do, in A* nodes; every re-solve takes its node limit from
+    it and is charged what it used (a check without a search costs one node). Deterministic, unlike a clock."""
+
+    def __init__(self, nodes: int) -> None:
+        self.nodes = nodes
+        self.left = nodes
+        self.skipped = 0  # checks not made because the budget had run out
+
+    @property
+    def spent(self) -> bool:
+        return self.left <= 0
+
+    def skip(self) -> None:
+        self.skipped += 1
+
+    def limit(self, wanted: int) -> int:
+        """The node limit of the next re-solve: what it wants, at most what is left."""
+        return max(1, min(wanted, self.left))
+
+    def charge(self, nodes: int) -> None:
+        self.left -= max(1, nodes)
+
+    @classmethod
+    def for_session(cls, session: Session) -> "SearchBudget":
+        used = sum(o.result.stats.nodes for o in session.outcomes if o.result.stats.backend == "astar")
+        return cls(FEEDBACK_NODES + FEEDBACK_FACTOR * used)
 
 
 def _solve(problem: TraceProblem, time_limit: float, node_limit: int = 2_000_000) -> SynthesisResult:
@@ -124,50 +162,37 @@ def _surely_dearer(problem: TraceProblem, call: ActionCall, candidate: str, cost
     return problem.creation_cost(candidate) + min(p.new_action, p.empty_waypoint) * (1 + max(0, visits)) > cost
 
 
-def guesses(outcome: Outcome, time_limit: float = 10.0, node_limit: int = GUESS_NODE_LIMIT) -> list[FeedbackWarning]:
+def guesses(outcome: Outcome, time_limit: float = 10.0, node_limit: int = GUESS_NODE_LIMIT,
+            budget: SearchBudget | None = None) -> list[FeedbackWarning]:
     """Holes of ``outcome`` filled by a choice among equally cheap candidates.
 
     Pinning a hole only removes traces, so a pinned problem costs at least the original; a candidate is
     equally cheap when its pinned problem's optimum equals the original cost. Candidates whose re-solve
-    hits ``node_limit`` are counted as undecided (named in the details, not among the equally cheap).
+    hits ``node_limit`` are counted as undecided (named in the details, not among the equally cheap);
+    with a ``budget``, candidates left when it runs out are not checked (counted in ``budget.skipped``).
     """
     problem, result = outcome.problem, outcome.result
     if result.status is not Status.optimal or result.cost is None or result.trace is None:
         return []  # without a proven optimum there is nothing to compare with
-    domain = problem.domain
+    budget = budget if budget is not None else SearchBudget(1 << 62)
     cost = result.cost.total
     out = []
     for j, position in enumerate(_hint_actions(problem, result)):
         if position is None:
             continue
         action = result.trace.actions[position]  # type: ignore[union-attr]
-        hint = problem.hints[j]
-        alt = next((a for a in hint.alternatives if problem.matches_hint(action, CommandHint(alternatives=(a,)))), None)
+        alt = next((a for a in problem.hints[j].alternatives
+                    if problem.matches_hint(action, CommandHint(alternatives=(a,)))), None)
         if alt is None:
             continue
         for hole in alt.holes:
             chosen = action.args[hole]
             if isinstance(chosen, Speech):
                 continue
-            category = alt.args[hole].category  # type: ignore[union-attr]
-            equal, undecided = [], []
-            for candidate in domain.entities_of(category):
-                if candidate == chosen or _surely_dearer(problem, alt, candidate, cost):
-                    continue
-                pinned = alt.model_copy(update={"args": alt.args[:hole] + (candidate,) + alt.args[hole + 1:]})
-                hints = problem.hints[:j] + (CommandHint(alternatives=(pinned,)),) + problem.hints[j + 1:]
-                pinned_problem = dataclasses.replace(problem, hints=hints)
-                if _swapped(pinned_problem, result, chosen, candidate):
-                    equal.append(candidate)
-                    continue
-                other = _solve(pinned_problem, time_limit, node_limit)
-                if other.status is Status.optimal and other.cost is not None and other.cost.total == cost:
-                    equal.append(candidate)
-                elif other.status is Status.timeout and (other.cost is None or other.cost.total <= cost):
-                    undecided.append(candidate)
+            equal, undecided = _equal_candidates(outcome, j, alt, hole, chosen, (time_limit, node_limit), budget)
             if equal:
                 names = [chosen, *equal]
-                param = domain.action(alt.action).params[hole].name
+                param = problem.domain.action(alt.action).params[hole].name
                 more = f" ({len(undecided)} more not decided within the search limit)" if undecided else ""
                 out.append(FeedbackWarning(
                     "guess", outcome.index,
@@ -177,6 +202,36 @@ def guesses(outcome: Outcome, time_limit: float = 10.0, node_limit: int = GUESS_
                     tuple(names),
                 ))
     return out
+
+
+def _equal_candidates(outcome: Outcome, j: int, alt: ActionCall, hole: int, chosen: str,
+                      limits: tuple[float, int], budget: SearchBudget) -> tuple[list[str], list[str]]:
+    """The other entities of the hole's category that are equally cheap in hint ``j``, and those undecided."""
+    problem, result = outcome.problem, outcome.result
+    cost = result.cost.total  # type: ignore[union-attr]
+    time_limit, node_limit = limits
+    equal: list[str] = []
+    undecided: list[str] = []
+    for candidate in problem.domain.entities_of(alt.args[hole].category):  # type: ignore[union-attr]
+        if candidate == chosen or _surely_dearer(problem, alt, candidate, cost):
+            continue
+        if budget.spent:
+            budget.skip()
+            continue
+        pinned = alt.model_copy(update={"args": alt.args[:hole] + (candidate,) + alt.args[hole + 1:]})
+        hints = problem.hints[:j] + (CommandHint(alternatives=(pinned,)),) + problem.hints[j + 1:]
+        pinned_problem = dataclasses.replace(problem, hints=hints)
+        budget.charge(1)
+        if _swapped(pinned_problem, result, chosen, candidate):
+            equal.append(candidate)
+            continue
+        other = _solve(pinned_problem, time_limit, budget.limit(node_limit))
+        budget.charge(other.stats.nodes)
+        if other.status is Status.optimal and other.cost is not None and other.cost.total == cost:
+            equal.append(candidate)
+        elif other.status is Status.timeout and (other.cost is None or other.cost.total <= cost):
+            undecided.append(candidate)
+    return equal, undecided
 
 
 # ---------------------------------------------------------------- creations
@@ -224,23 +279,31 @@ class Conflict:
     minimal: bool
 
 
-def minimal_conflict(problem: TraceProblem, time_limit: float = 10.0, budget: float = 60.0) -> Conflict | None:
+def minimal_conflict(problem: TraceProblem, time_limit: float = 10.0, budget: float = 60.0,
+                     search: SearchBudget | None = None) -> Conflict | None:
     """A minimal infeasible set of ``problem``'s requirements, or None if the problem is not proven infeasible.
 
     Deletion: drop each requirement in turn and keep it dropped when the rest stays infeasible (each
     re-solve has ``time_limit`` seconds; one that runs out keeps its requirement). Then, with at most
     :data:`EXHAUSTIVE_LIMIT` requirements and within ``budget`` seconds in all, smaller subsets are tried
-    in order of size, so the set returned is the smallest one.
+    in order of size, so the set returned is the smallest one. With a ``search`` budget, a re-solve it
+    cannot pay for is skipped and counts as undecided (the set is then not proven minimal).
     """
     started = time.monotonic()
     cache: dict[tuple, bool | None] = {}
+    search = search if search is not None else SearchBudget(1 << 62)
 
     def infeasible(keep) -> bool | None:
         if not keep:
             return False  # nothing required: the robot may stay where it is
         key = tuple((r.kind, r.index) for r in keep)
         if key not in cache:
-            status = _solve(_restrict(problem, list(keep)), time_limit).status
+            if search.spent:
+                search.skip()
+                return None
+            found = _solve(_restrict(problem, list(keep)), time_limit, search.limit(2_000_000))
+            search.charge(found.stats.nodes)
+            status = found.status
             cache[key] = True if status is Status.infeasible else None if status is Status.timeout else False
         return cache[key]
 
@@ -259,18 +322,18 @@ def minimal_conflict(problem: TraceProblem, time_limit: float = 10.0, budget: fl
     if minimal and len(current) > 1 and len(everything) <= EXHAUSTIVE_LIMIT:
         for size in range(1, len(current)):
             for subset in combinations(everything, size):
-                if time.monotonic() - started > budget:
+                if time.monotonic() - started > budget or search.spent:
                     return Conflict(tuple(current), minimal)
                 if infeasible(subset) is True:
                     return Conflict(tuple(subset), True)
     return Conflict(tuple(current), minimal)
 
 
-def conflict(outcome: Outcome, time_limit: float = 10.0) -> list[FeedbackWarning]:
+def conflict(outcome: Outcome, time_limit: float = 10.0, budget: SearchBudget | None = None) -> list[FeedbackWarning]:
     """For an infeasible recording, the smallest set of requirements that cannot hold together, in words."""
     if outcome.result.ok or outcome.result.status is not Status.infeasible:
         return []
-    found = minimal_conflict(outcome.problem, time_limit)
+    found = minimal_conflict(outcome.problem, time_limit, search=budget)
     if not found:
         return []
     core = found.requirements
@@ -288,15 +351,19 @@ def conflict(outcome: Outcome, time_limit: float = 10.0) -> list[FeedbackWarning
 # ---------------------------------------------------------------- all
 
 
-def feedback(session: Session, time_limit: float = 10.0) -> tuple[FeedbackWarning, ...]:
-    """Every warning about ``session``'s synthesis, recording by recording (see the module docstring)."""
+def feedback(session: Session, time_limit: float = 10.0, budget: SearchBudget | None = None) -> tuple[FeedbackWarning, ...]:
+    """Every warning about ``session``'s synthesis, recording by recording (see the module docstring);
+    the re-solves share ``budget`` (default: :meth:`SearchBudget.for_session`)."""
+    budget = budget if budget is not None else SearchBudget.for_session(session)
     out: list[FeedbackWarning] = []
     for outcome in session.outcomes:
         if outcome.ok:
-            out += guesses(outcome, time_limit)
+            out += guesses(outcome, time_limit, budget=budget)
             out += creations(outcome)
         else:
-            out += conflict(outcome, time_limit)
+            out += conflict(outcome, time_limit, budget)
+    if budget.skipped:
+        out.append(cut_short(budget))
     program = session.program
     if program is not None:
         from tabula.verify.structure import nondeterminism  # on use: verify (networkx) is slow to import
@@ -305,6 +372,16 @@ def feedback(session: Session, time_limit: float = 10.0) -> tuple[FeedbackWarnin
             out.append(FeedbackWarning("nondeterminism", finding.recording, finding.message,
                                        (finding.state,) if finding.state else ()))
     return tuple(out)
+
+
+def cut_short(budget: SearchBudget) -> FeedbackWarning:
+    """The warning that feedback ran out of its search budget (never silent)."""
+    return FeedbackWarning(
+        "cut", None,
+        f"feedback was cut short: its search budget ({budget.nodes} nodes) ran out and {budget.skipped} "
+        f"re-solve(s) were skipped, so some guessed holes or a smaller conflict may not be reported",
+        (str(budget.nodes), str(budget.skipped)),
+    )
 
 
 # ---------------------------------------------------------------- sketch tails

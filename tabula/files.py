@@ -28,7 +28,7 @@ from tabula.errors import InputError
 
 __all__ = [
     "CASE_FILE_LIMIT", "MAP_IMAGE_LIMIT", "MAP_YAML_LIMIT", "PROGRAM_FILE_LIMIT",
-    "read_bytes", "read_text", "write_bytes_atomic", "write_text_atomic",
+    "check_output", "read_bytes", "read_text", "write_bytes_atomic", "write_text_atomic",
 ]
 
 CASE_FILE_LIMIT = 16 * 1024 * 1024
@@ -114,6 +114,14 @@ def _check_target(target: Path, field: str) -> Path:
     except (OSError, ValueError):
         raise InputError(field, str(target), "not a valid output path") from None
     return directory
+
+
+def check_output(path: str | Path | None, field: str = "output") -> None:
+    """Check, before any work, that ``path`` can be written: its folder exists and it is not a directory
+    (``None`` or ``-``: standard output). The same InputError the write itself would raise."""
+    if path is None or str(path) in ("", "-"):
+        return
+    _check_target(Path(path), field)
 
 
 def write_bytes_atomic(data: bytes, path: str | Path, field: str = "output") -> None:

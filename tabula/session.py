@@ -27,6 +27,7 @@ from typing import Callable
 from tabula.errors import InputError, SketchError
 from tabula.model import Case, Domain, Hints, Penalties, PolylineSketch, Recording, World
 from tabula.model.case import MapRef
+from tabula.model.names import RECORDING_LIMIT
 from tabula.model.program import Program
 from tabula.sketch import Waypoints, waypoints_from_regions
 from tabula.synthesis import SynthesisResult, TraceProblem, build_problem, get_backend
@@ -121,6 +122,9 @@ class Session:
 
     def add_recording(self, recording: Recording) -> Outcome | None:
         """Append a recording and synthesize it; its outcome, or None after an infeasible one."""
+        self._check_recording(recording)
+        if len(self._recordings) >= RECORDING_LIMIT:
+            raise InputError("recordings", len(self._recordings) + 1, f"at most {RECORDING_LIMIT} recordings")
         self._recordings.append(recording)
         self._resynthesize(len(self._recordings) - 1)
         return self._outcomes[-1] if len(self._outcomes) == len(self._recordings) else None
@@ -134,10 +138,18 @@ class Session:
     def replace_recording(self, index: int, recording: Recording) -> None:
         """Swap recording ``index`` for another; re-synthesize it and the ones after it."""
         self._check_index(index)
+        self._check_recording(recording)
         self._recordings[index] = recording
         self._resynthesize(index)
 
+    @staticmethod
+    def _check_recording(recording: Recording) -> None:
+        if not isinstance(recording, Recording):
+            raise InputError("recording", type(recording).__name__, "must be a tabula.model.Recording")
+
     def _check_index(self, index: int) -> None:
+        if isinstance(index, bool) or not isinstance(index, int):
+            raise InputError("recording", index, "a recording index must be a whole number")
         if not 0 <= index < len(self._recordings):
             raise InputError("recording", index, f"no such recording (there are {len(self._recordings)})")
 

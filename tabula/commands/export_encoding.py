@@ -31,6 +31,9 @@ def run(args: argparse.Namespace) -> int:
     from tabula.model.load import load_case
     from tabula.synthesis.backends.export import export_text
 
+    from tabula.files import check_output
+
+    check_output(args.output)  # before the work, not after it
     case = load_case(args.case)
     if args.bound is not None and args.bound < 1:
         raise InputError("--bound", args.bound, "must be at least 1")

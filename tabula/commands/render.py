@@ -55,6 +55,9 @@ def run(args: argparse.Namespace) -> int:
     from tabula.session import Session
     from tabula.sketch.geometry import validate_case_geometry
 
+    from tabula.files import check_output
+
+    check_output(args.output)  # before the work, not after it
     fmt = _format(args)
     if args.program and args.no_trace:
         raise InputError("--no-trace", True, "--program draws the synthesized program; it cannot skip synthesis")

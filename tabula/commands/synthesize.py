@@ -43,6 +43,9 @@ def run(args: argparse.Namespace) -> int:
     from tabula.model.load import load_case
     from tabula.session import Session
 
+    from tabula.files import check_output
+
+    check_output(args.output)  # before the work, not after it
     case = load_case(args.case)
     session = Session.from_case(case, Path(args.case).parent, backend=args.backend, time_limit=args.time_limit)
     if args.stats:

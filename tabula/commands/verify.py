@@ -42,6 +42,10 @@ def run(args: argparse.Namespace) -> int:
     from tabula.verify import parse_properties, verify_program
     from tabula.verify.render import render_report
 
+    from tabula.files import check_output
+
+    check_output(args.export_yasmin, "--export-yasmin")  # before the work, not after it
+    check_output(args.export_promela, "--export-promela")
     loaded = load_input(args.input, args.domain, args.backend)
     if not loaded.ok:
         print(no_trace_message("verify", loaded.failed), file=sys.stderr)
@@ -55,13 +59,13 @@ def run(args: argparse.Namespace) -> int:
 
         model = export_promela(report.configs.steps, properties, world=loaded.world)
         if args.export_promela:
-            emit(model.text, args.export_promela)
+            emit(model.text, args.export_promela, "--export-promela")
         if args.spin:
             spin = spin_cross_check(report, model)
     if args.export_yasmin:
         from tabula.program.yasmin import render_yasmin
 
-        emit(render_yasmin(loaded.program), args.export_yasmin)
+        emit(render_yasmin(loaded.program), args.export_yasmin, "--export-yasmin")
     if args.format == "json":
         data = report.as_json(args.input, spin.as_json() if spin is not None else None)
         sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")

@@ -9,9 +9,12 @@ per recording (the original system's format) and recordings can be replaced.
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import Literal
 
-from pydantic import Field, StrictInt
+from pydantic import Field, StrictInt, model_validator
+
+from tabula.errors import InputError
 
 from tabula.model.case import Utterance
 from tabula.model.domain import Frozen
@@ -66,11 +69,39 @@ class Program(Frozen):
     recordings: tuple[RecordingPart, ...]
     initial: Name = START
 
+    @model_validator(mode="after")
+    def _consistent(self) -> "Program":
+        """State ids are unique; the initial state and both ends of every transition exist."""
+        ids: set[str] = set()
+        for i, s in enumerate(self.states):
+            if s.id in ids:
+                raise InputError(f"states[{i}].id", s.id, "duplicate state id")
+            ids.add(s.id)
+        if self.initial not in ids:
+            raise InputError("initial", self.initial, "no state has this id")
+        for i, t in enumerate(self.transitions):
+            for end in ("source", "target"):
+                if getattr(t, end) not in ids:
+                    raise InputError(f"transitions[{i}].{end}", getattr(t, end), "no state has this id")
+        return self
+
+    @cached_property
+    def _by_id(self) -> dict[str, ProgramState]:
+        return {s.id: s for s in self.states}
+
+    @cached_property
+    def _outgoing(self) -> dict[str, tuple[Transition, ...]]:
+        out: dict[str, list[Transition]] = {}
+        for t in self.transitions:
+            out.setdefault(t.source, []).append(t)
+        return {k: tuple(v) for k, v in out.items()}
+
     def state(self, state_id: str) -> ProgramState:
-        for s in self.states:
-            if s.id == state_id:
-                return s
-        raise KeyError(state_id)
+        """The state with this id (looked up in an index built once: large programs stay fast)."""
+        found = self._by_id.get(state_id)
+        if found is None:
+            raise KeyError(state_id)
+        return found
 
     def outgoing(self, state_id: str) -> tuple[Transition, ...]:
-        return tuple(t for t in self.transitions if t.source == state_id)
+        return self._outgoing.get(state_id, ())

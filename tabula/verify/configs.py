@@ -67,6 +67,9 @@ class ConfigGraph:
         self.parent: list[int | None] = []
         self.after: list[RobotState] = []
         self.failures: dict[int, tuple[str, ...]] = {}  # config -> preconditions its step breaks
+        self._tokens: dict[tuple[str, int], str | None] = {}  # (state, next position) -> script token
+        self._last = [steps.is_last(p.id) for p in steps.positions]  # position -> a choice follows its step
+        self._steps: dict[int, PathStep] = {}  # config -> its step on the breadth-first path to it
         self._add(Config(steps.start, steps.initial_robot_state()), None)
         queue = deque([0])
         while queue:
@@ -104,15 +107,30 @@ class ConfigGraph:
         return path_from_parents(self.parent, c)
 
     def describe_path(self, configs: list[int]) -> list[PathStep]:
-        return [PathStep(i, self.position(c), self.after[c], self.failures.get(c, ())) for i, c in enumerate(configs)]
+        return [self._step(i, c) for i, c in enumerate(configs)]
+
+    def _step(self, i: int, c: int) -> PathStep:
+        """Step ``i`` of a path at configuration ``c``; on shortest paths (where ``i`` is the depth of ``c``)
+        the step is made once and shared, so reporting many violations stays linear."""
+        found = self._steps.get(c)
+        if found is not None and found.index == i:
+            return found
+        step = PathStep(i, self.position(c), self.after[c], self.failures.get(c, ()))
+        self._steps.setdefault(c, step)
+        return step
 
     def events_of(self, configs: list[int]) -> list[str]:
-        """The event script :func:`tabula.program.simulate.simulate` needs to follow this configuration path."""
+        """The event script :func:`tabula.program.simulate.simulate` needs to follow this configuration path
+        (each choice's token is worked out once per state and next position)."""
         script = []
+        positions, tokens = self.steps.positions, self._tokens
         for a, b in zip(configs, configs[1:]):
-            pa = self.position(a)
-            if self.steps.is_last(pa.id):
-                token = script_token(self.steps, pa.state, self.position(b).id)
+            pid = self.configs[a].position
+            if self._last[pid]:
+                key = (positions[pid].state, self.configs[b].position)
+                if key not in tokens:
+                    tokens[key] = script_token(self.steps, key[0], key[1])
+                token = tokens[key]
                 if token is not None:
                     script.append(token)
         return script

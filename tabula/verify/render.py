@@ -16,7 +16,11 @@ from tabula.verify.configs import PathStep
 from tabula.verify.ltl import PropertyResult
 from tabula.verify.report import VerificationReport
 
-__all__ = ["render_report", "describe_steps", "simulate_command"]
+__all__ = ["render_report", "describe_steps", "simulate_command", "SHOWN_RUNS"]
+
+SHOWN_RUNS = 20
+"""Unsafe steps whose run the text report prints in full (the rest by their message; the JSON has every run):
+the output of a large unsafe program stays proportional to its size."""
 
 
 def _changes(domain: Domain, before: RobotState, after: RobotState) -> str:
@@ -69,10 +73,16 @@ def _safety_lines(report: VerificationReport, source: str, domain: Domain) -> li
     if report.safety.ok:
         return ["safety: ok (every precondition holds on every run, loops and branches included)"]
     lines = ["safety: FAILS"]
-    for v in report.safety.violations:
+    for n, v in enumerate(report.safety.violations):
+        if n >= SHOWN_RUNS:
+            lines.append(f"  {shown(v.message)}")
+            continue
         lines.append(f"  {shown(v.message)}; a run that gets there:")
         lines += describe_steps(v.path, domain)
         lines.append(f"  reproduce: {simulate_command(source, v.events, len(v.path) - 1)}")
+    if len(report.safety.violations) > SHOWN_RUNS:
+        lines.append(f"  (runs shown for the first {SHOWN_RUNS} unsafe steps of {len(report.safety.violations)}; "
+                     f"--format json has every run)")
     return lines
 
 

@@ -21,7 +21,7 @@ from typing import Literal, Mapping, Sequence
 import networkx as nx
 
 from tabula.model import World
-from tabula.model.program import START, Program
+from tabula.model.program import START, Program, Transition
 from tabula.program.render import describe_event, to_networkx
 
 __all__ = ["Finding", "check_structure", "declared_ends", "nondeterminism"]
@@ -56,15 +56,24 @@ def declared_ends(program: Program) -> set[str]:
     return {p.visits[-1] for p in program.recordings if p.visits and _continues_at(p) is None}
 
 
-def _branch_starts(program: Program) -> dict[int, int]:
+def _outgoing(program: Program) -> dict[str, list[tuple[int, Transition]]]:
+    """State id -> its ways out ``(transition index, transition)``, in program order: the transitions are
+    indexed once, so the checks take time linear in the program's size."""
+    out: dict[str, list[tuple[int, Transition]]] = {}
+    for i, t in enumerate(program.transitions):
+        out.setdefault(t.source, []).append((i, t))
+    return out
+
+
+def _branch_starts(program: Program, outgoing: dict[str, list[tuple[int, Transition]]]) -> dict[int, int]:
     """Transition index -> recording index, for the transitions that attach a branch."""
     out = {}
     for part in program.recordings:
         if part.kind != "branch":
             continue
         first = part.visits[0] if part.visits else part.rejoins
-        for i, t in enumerate(program.transitions):
-            if t.source == part.source and t.target == first and t.event == part.trigger and i not in out:
+        for i, t in outgoing.get(part.source, ()):
+            if t.target == first and t.event == part.trigger and i not in out:
                 out[i] = part.index
                 break
     return out
@@ -72,10 +81,11 @@ def _branch_starts(program: Program) -> dict[int, int]:
 
 def nondeterminism(program: Program) -> list[Finding]:
     """States whose way out is not determined by the events (see the module docstring)."""
-    branches = _branch_starts(program)
+    outgoing = _outgoing(program)
+    branches = _branch_starts(program, outgoing)
     findings = []
     for state in program.states:
-        outs = [(i, t) for i, t in enumerate(program.transitions) if t.source == state.id]
+        outs = outgoing.get(state.id, [])
         reasons = []
         by_event: dict[object, list[int]] = {}
         for i, t in outs:
