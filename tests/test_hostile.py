@@ -110,7 +110,7 @@ def test_unusable_json_is_one_line(text, needle, write_case, run_cli):
 def test_nesting_within_the_limit_is_read(write_case, run_cli):
     data = plain_groceries()
     data["description"] = json.loads("[" * (JSON_DEPTH_LIMIT - 2) + "]" * (JSON_DEPTH_LIMIT - 2))
-    assert run_cli("validate", write_case(data)).code == 2  # a description must be text: a model error, not depth
+    one_error_line(run_cli("validate", write_case(data)), "error: description: must be a string")  # not "nested"
 
 
 @pytest.mark.parametrize("domains, needle", [
@@ -253,7 +253,7 @@ def test_nonsense_is_rejected_naming_the_field(mutate, field, needle, write_case
 
 @pytest.mark.parametrize("change, needle", [
     (lambda d: d["catalog"].append({"name": "pen", "categories": ["grabable"]}), "'grabable'"),
-    (lambda d: d["actions"][0]["params"].__setitem__(0, {"name": "x", "category": "grabable"}), "'grabable'"),
+    (lambda d: d["actions"][2]["params"][0].__setitem__("category", "grabable"), "'grabable'"),
     (lambda d: d["state"][0].__setitem__("initial", 1), "domain.state"),
     (lambda d: d.__setitem__("name", 7), "domain.name"),
 ], ids=["catalog-category", "parameter-category", "initial-int", "name-int"])
@@ -404,8 +404,9 @@ def test_properties_name_every_argument_and_event(prop, needle, write_case, run_
 
 def test_a_quoted_entity_means_the_entity(write_case, run_cli):
     case = write_case(plain_groceries())
-    bare = _verify(run_cli, case, "eventually grab(groceries)", "always !grab(groceries)")
-    quoted = _verify(run_cli, case, 'eventually grab("groceries")', 'always !grab("groceries")')
+    bare = _verify(run_cli, case, "always (put(groceries, cabinets) -> carrying(groceries))", "always !grab(groceries)")
+    quoted = _verify(run_cli, case, 'always (put("groceries", "cabinets") -> carrying("groceries"))',
+                     'always !grab("groceries")')
     assert bare.code == quoted.code == 1
     verdicts = lambda r: [line.rsplit(": ", 1)[-1] for line in r.out if line.startswith("property ")]  # noqa: E731
     assert verdicts(bare) == verdicts(quoted) == ["holds", "FAILS"]
@@ -413,11 +414,11 @@ def test_a_quoted_entity_means_the_entity(write_case, run_cli):
 
 def test_idle_with_empty_parentheses_is_accepted(write_case, run_cli):
     case = write_case(plain_groceries())
-    result = _verify(run_cli, case, "always !idle()", "always !waiting()", "eventually event(approach)",
+    result = _verify(run_cli, case, "always !idle()", "always !end()", "eventually event(approach)",
                      'eventually event(hear:"stop")')
     assert result.code == 1 and len(result.err) == 0
     assert [line.split(": ")[-1] for line in result.out if line.startswith("property ")] == \
-        ["holds", "holds", "holds", "FAILS"]
+        ["holds", "holds", "FAILS", "FAILS"]
 
 
 # ---------------------------------------------------------------- reproduce lines replay
@@ -429,14 +430,16 @@ def _reproduce_lines(out: list[str]) -> list[list[str]]:
 
 def _expected_runs(report: dict) -> list[list[str]]:
     """The actions each reproduce line must replay, from the JSON report, in the order the text prints them."""
-    runs = [[s["action"] for s in v["path"]] for v in report["safety"]["violations"][:20]]
+    def actions(steps):
+        return [s["action"] for s in steps if s["kind"] not in ("start", "wait")]
+
+    runs = [actions(v["path"]) for v in report["safety"]["violations"][:20]]
     for prop in report["properties"]:
         cx = prop.get("counterexample")
         if cx is None:
             continue
         steps, start = cx["steps"], cx["loop_start"]
-        unrolled = steps[:start] + steps[start:] * 2
-        runs.append([s["action"] for s in unrolled if s["kind"] != "wait"][: cx["simulate_steps"] + 1])
+        runs.append(actions(steps[:start] + steps[start:] * 2)[: cx["simulate_steps"]])
     return runs
 
 
@@ -451,7 +454,7 @@ def check_reproduce_lines(run_cli, source: Path, properties: list[str]) -> int:
         sim = run_cli(*argv_line, "--format", "json")
         assert sim.code in (0, 1) and not sim.err, (argv_line, sim.err)
         got = json.loads("\n".join(sim.out))["actions"]
-        assert got[: len(expected)] == expected, (argv_line, got, expected)
+        assert got == expected, (argv_line, got, expected)
     return len(lines)
 
 
@@ -523,21 +526,53 @@ def test_feedback_of_the_examples_is_not_cut():
         assert not [w for w in warnings if w.kind == "cut"], path
 
 
-def test_a_conflict_search_out_of_budget_is_reported_not_minimal():
+def test_a_conflict_search_out_of_budget_is_reported_not_minimal(tmp_path):
     import tabula.feedback as fb
+    from test_feedback import PARK_DOMAIN_ACTION, park_hints
     from tabula.session import Session
 
-    session = Session.from_case(load_case(REFERENCE / "cases" / "tidy_three_rooms_error.json"))
-    failed = [o for o in session.outcomes if not o.ok]
-    if not failed:
-        pytest.skip("no infeasible recording in this case")
-    budget = fb.SearchBudget(1)
-    warnings = fb.conflict(failed[0], budget=budget)
-    assert budget.skipped >= 1
-    assert all("cannot all hold" not in w.message or "not proven minimal" in w.message for w in warnings)
+    domain = json.loads((EXAMPLES_DIR.parent / "domains" / "home.json").read_text(encoding="utf-8"))
+    domain["name"] = "parking"
+    domain["actions"].append(PARK_DOMAIN_ACTION)
+    (tmp_path / "parking.json").write_text(json.dumps(domain))
+    case = {"format": "tabula-case/1", "domain": "parking.json",
+            "world": {"regions": ["home base", "garage", {"name": "kitchen", "objects": ["cabinets"]}]},
+            "recordings": [{"utterance": "park in the garage", "sketch": ["home base", "garage", "kitchen"]}]}
+    (tmp_path / "park.json").write_text(json.dumps(case))
+    failed = Session.from_case(load_case(tmp_path / "park.json"), hints=park_hints).failed
+    first = fb._solve(failed.problem, 10.0).stats.nodes  # enough for the first re-solve only
+    budget = fb.SearchBudget(first)
+    [warning] = fb.conflict(failed, budget=budget)
+    assert budget.skipped >= 1 and "not proven minimal" in warning.message
+    assert [w.kind for w in fb.feedback(Session.from_case(load_case(tmp_path / "park.json"), hints=park_hints),
+                                        budget=fb.SearchBudget(first))][-1] == "cut"
 
 
 def test_recordings_built_in_code_are_checked_too():
     with pytest.raises(Exception) as info:
         Recording(utterance="x" * (UTTERANCE_LIMIT + 1), sketch=RegionSketch(points=(SketchPoint(region="a"),)))
     assert "at most" in str(info.value)
+
+
+# ---------------------------------------------------------------- command-line arguments
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["simulate", GROCERIES, "--steps", "1000000"], "steps: at most 10000"),
+    (["export-encoding", GROCERIES, "--bound", "100000"], "--bound: must be at least 1 and at most 64"),
+])
+def test_arguments_that_would_run_for_ever_are_rejected(argv, needle, run_cli):
+    one_error_line(run_cli(*argv), needle)
+
+
+# ---------------------------------------------------------------- the verification benchmark (not a timed test)
+
+
+@pytest.mark.bench
+def test_verify_benchmark_10000_states():
+    """``python tools/bench_verify.py 10000`` as a test: prints the figures, checks only the answers."""
+    import bench_verify
+
+    figures = bench_verify.measure(10_000)
+    print({k: round(v, 2) for k, v in figures.items()})
+    assert figures["configurations"] > 10_000 and figures["violations"] > 0 and figures["holds"] == 0

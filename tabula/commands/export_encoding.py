@@ -11,6 +11,8 @@ from __future__ import annotations
 import argparse
 
 FORMATS = ("smt2", "cpsat")
+BOUND_LIMIT = 64
+"""Largest ``--bound`` (first-visit positions): the model grows with its square, and no sketch needs more."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,8 +37,8 @@ def run(args: argparse.Namespace) -> int:
 
     check_output(args.output)  # before the work, not after it
     case = load_case(args.case)
-    if args.bound is not None and args.bound < 1:
-        raise InputError("--bound", args.bound, "must be at least 1")
+    if args.bound is not None and not 1 <= args.bound <= BOUND_LIMIT:
+        raise InputError("--bound", args.bound, f"must be at least 1 and at most {BOUND_LIMIT}")
     hints = read_hints(args.hints, case.domain) if args.hints else None
     problem = recording_problem(case, args.recording - 1, hints, Path(args.case).parent)
     title = f"{case.name}, recording {args.recording} ({args.to})"

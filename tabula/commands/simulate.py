@@ -13,6 +13,9 @@ import argparse
 import json
 import sys
 
+STEP_LIMIT = 10_000
+"""Largest ``--steps``: a looping program runs to the limit, so the limit bounds the time and the output."""
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from tabula.program.simulate import DEFAULT_STEPS
@@ -32,6 +35,10 @@ def run(args: argparse.Namespace) -> int:
     from tabula.commands.verify import no_trace_message
     from tabula.program.simulate import parse_events, simulate
 
+    from tabula.errors import InputError
+
+    if args.steps > STEP_LIMIT:
+        raise InputError("steps", args.steps, f"at most {STEP_LIMIT} steps")
     loaded = load_input(args.input, args.domain, args.backend)
     if not loaded.ok:
         print(no_trace_message("simulate", loaded.failed), file=sys.stderr)

@@ -368,6 +368,8 @@ def _native_case(data: dict, name: str, base_dir: Path | None) -> Case:
     _check_duplicates(data, "")
     _no_unknown_fields(data, {"$schema", "format", "name", "description", "domain", "world", "recordings",
                               "penalties", "map"}, "")
+    if "description" in data:
+        _require(data, "description", str)
     domain = load_domain(_require(data, "domain", str), base_dir)
     world_data = _require(data, "world", dict)
     regions_data = _require(world_data, "regions", list, "world")
