@@ -16,7 +16,7 @@ ValueError: a name must not contain control characters (found '\\x1b' at positio
 from __future__ import annotations
 
 import math
-import unicodedata
+import re
 from typing import Annotated
 
 from pydantic import AfterValidator, Field, Strict, StringConstraints
@@ -54,20 +54,21 @@ CATALOG_LIMIT = 5_000
 ACTION_LIMIT = 500
 """Most actions (and most state variables) in a domain."""
 
-_BIDI = frozenset("\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069")
-"""Bidirectional controls: they reorder what a terminal shows (a name could seem to say something else)."""
+_UNSAFE = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff\u2028\u2029\u061c\u200e\u200f\u202a-\u202e\u2066-\u2069]")
+"""Every character that may change how a line reads: the control characters (Unicode category Cc), lone
+surrogates (Cs), the line and paragraph separators (Zl, Zp) and the bidirectional controls, which reorder what a
+terminal shows (a name could seem to say something else)."""
 
 
 def unsafe_character(ch: str) -> bool:
-    """Whether ``ch`` may change how a line reads: a control character, a line or paragraph separator, a
-    lone surrogate, or a bidirectional control."""
-    return unicodedata.category(ch) in ("Cc", "Cs", "Zl", "Zp") or ch in _BIDI
+    """Whether ``ch`` may change how a line reads (see :data:`_UNSAFE`)."""
+    return _UNSAFE.match(ch) is not None
 
 
 def _first_unsafe(text: str, allowed: str = "") -> int | None:
-    for i, ch in enumerate(text):
-        if ch not in allowed and unsafe_character(ch):
-            return i
+    for m in _UNSAFE.finditer(text):
+        if m.group() not in allowed:
+            return m.start()
     return None
 
 
