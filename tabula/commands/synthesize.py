@@ -39,10 +39,13 @@ def _warn(warnings) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tabula.feedback import feedback, sketch_tails, unused_words
+    from tabula.feedback import synthesis_warnings
     from tabula.model.load import load_case
     from tabula.session import Session
 
+    from tabula.files import check_output
+
+    check_output(args.output)  # before the work, not after it
     case = load_case(args.case)
     session = Session.from_case(case, Path(args.case).parent, backend=args.backend, time_limit=args.time_limit)
     if args.stats:
@@ -51,10 +54,7 @@ def run(args: argparse.Namespace) -> int:
             cost = f"cost {r.cost.total}" if r.cost else "no trace"
             print(f"recording {o.index}: {r.status.value}, {cost}, {r.stats.nodes} nodes, "
                   f"{r.stats.seconds * 1000:.1f} ms ({r.stats.backend})", file=sys.stderr)
-    _warn(sketch_tails(session))
-    _warn(unused_words(session))
-    if not args.no_feedback:
-        _warn(feedback(session))
+    _warn(synthesis_warnings(session, with_feedback=not args.no_feedback))
     failed = session.failed
     if failed is not None:
         print(f"tabula synthesize: recording {failed.index} has no admissible trace: "

@@ -9,12 +9,17 @@ per recording (the original system's format) and recordings can be replaced.
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, StrictInt, model_validator
 
+from tabula.errors import InputError
+
+from tabula.model.case import Utterance
 from tabula.model.domain import Frozen
 from tabula.model.hints import ActionCall
+from tabula.model.names import Name
 from tabula.model.trace import GroundAction
 
 __all__ = ["ProgramState", "Transition", "RecordingPart", "Program", "START"]
@@ -26,49 +31,77 @@ START = "start"
 class ProgramState(Frozen):
     """A visit: the robot moves to ``location`` and performs ``actions`` in order."""
 
-    id: str
-    location: str
+    id: Name
+    location: Name
     actions: tuple[GroundAction, ...] = ()
-    recording: int = Field(ge=-1)  # -1 for the start state
+    recording: StrictInt = Field(ge=-1)  # -1 for the start state
 
 
 class Transition(Frozen):
     """A step from one state to the next, guarded by ``event`` when it has one."""
 
-    source: str
-    target: str
+    source: Name
+    target: Name
     event: ActionCall | None = None
 
 
 class RecordingPart(Frozen):
     """What one recording contributed: its visits in order and how they connect."""
 
-    index: int = Field(ge=0)
+    index: StrictInt = Field(ge=0)
     kind: Literal["main", "branch"]
-    start: str  # the sketch's start point ("from")
-    source: str  # the state it hangs from
+    start: Name  # the sketch's start point ("from")
+    source: Name  # the state it hangs from
     trigger: ActionCall | None = None
-    visits: tuple[str, ...]  # state ids of its first visits, in trace order
-    loop_to: str | None = None  # state id the lasso closes at
-    rejoins: str | None = None  # state id of an earlier recording its last move enters
-    returns_to: str | None = None  # state id of an earlier recording at the place its last visit is
-    utterance: str = ""
+    visits: tuple[Name, ...]  # state ids of its first visits, in trace order
+    loop_to: Name | None = None  # state id the lasso closes at
+    rejoins: Name | None = None  # state id of an earlier recording its last move enters
+    returns_to: Name | None = None  # state id of an earlier recording at the place its last visit is
+    utterance: Utterance = ""
 
 
 class Program(Frozen):
     """A program automaton; :mod:`tabula.program` builds, renders and simulates it."""
 
-    domain: str
+    domain: Name
     states: tuple[ProgramState, ...]
     transitions: tuple[Transition, ...]
     recordings: tuple[RecordingPart, ...]
-    initial: str = START
+    initial: Name = START
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "Program":
+        """State ids are unique; the initial state and both ends of every transition exist."""
+        ids: set[str] = set()
+        for i, s in enumerate(self.states):
+            if s.id in ids:
+                raise InputError(f"states[{i}].id", s.id, "duplicate state id")
+            ids.add(s.id)
+        if self.initial not in ids:
+            raise InputError("initial", self.initial, "no state has this id")
+        for i, t in enumerate(self.transitions):
+            for end in ("source", "target"):
+                if getattr(t, end) not in ids:
+                    raise InputError(f"transitions[{i}].{end}", getattr(t, end), "no state has this id")
+        return self
+
+    @cached_property
+    def _by_id(self) -> dict[str, ProgramState]:
+        return {s.id: s for s in self.states}
+
+    @cached_property
+    def _outgoing(self) -> dict[str, tuple[Transition, ...]]:
+        out: dict[str, list[Transition]] = {}
+        for t in self.transitions:
+            out.setdefault(t.source, []).append(t)
+        return {k: tuple(v) for k, v in out.items()}
 
     def state(self, state_id: str) -> ProgramState:
-        for s in self.states:
-            if s.id == state_id:
-                return s
-        raise KeyError(state_id)
+        """The state with this id (looked up in an index built once: large programs stay fast)."""
+        found = self._by_id.get(state_id)
+        if found is None:
+            raise KeyError(state_id)
+        return found
 
     def outgoing(self, state_id: str) -> tuple[Transition, ...]:
-        return tuple(t for t in self.transitions if t.source == state_id)
+        return self._outgoing.get(state_id, ())

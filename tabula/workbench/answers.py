@@ -14,7 +14,7 @@ import re
 from typing import Any, Sequence
 
 from tabula.errors import InputError
-from tabula.feedback import feedback, sketch_tails
+from tabula.feedback import synthesis_warnings
 from tabula.model import Case, Domain
 from tabula.model.program import Program
 from tabula.picture import CaseResults, RecordingResult, case_picture, program_picture
@@ -57,7 +57,7 @@ def outcome_json(outcome: Outcome, domain: Domain) -> dict[str, Any]:
 def synthesis_answer(session: Session, feedback_time: float | None = 10.0) -> dict[str, Any]:
     """``{"program", "warnings", ...}``: the program as ``tabula synthesize --format json`` prints it (None
     when a recording has no admissible trace), the warnings it prints, and the page's extras."""
-    warnings = [*sketch_tails(session), *(feedback(session, feedback_time) if feedback_time else ())]
+    warnings = synthesis_warnings(session, with_feedback=bool(feedback_time), time_limit=feedback_time or 0.0)
     failed = session.failed
     program = session.program if failed is None else None
     return {
