@@ -8,8 +8,13 @@
   that reaches the same optimal cost is named. The tie-breaking rule (catalog order) picked the first.
 * ``created`` — every object the synthesis added to the world (``result.created``).
 * ``nondeterminism`` — every state whose way out the events do not determine (a branch without an event).
-* ``tail`` — waypoints sketched after a loop closed, which are not synthesized (docs/semantics.md,
+* ``tail`` — waypoints sketched after a loop closed that no state of the recording visits (docs/semantics.md,
   "Waypoints and loop extension"); :func:`sketch_tails` returns these, :func:`feedback` does not.
+* ``holding`` — a way the program ends with something still in hand (:func:`program_warnings`).
+* ``repeats`` — a loop that waits for nothing and does nothing but speak: it says the same lines forever.
+* ``opener`` — an event clause whose opener the program cannot say literally ("unless", "before"), and how
+  it was read (:mod:`tabula.program.events`).
+* ``ruled-out`` — a rejoin or return synthesis ruled out because the program would not have been safe.
 * ``conflict`` — for an infeasible recording, a minimal set of its requirements (sketched waypoints, core
   commands, detached entities) that cannot hold together: removing any one of them makes the recording
   feasible. Found by deletion with the exact A* backend (infeasibility is monotone: a trace meeting a
@@ -39,9 +44,11 @@ EXHAUSTIVE_LIMIT = 6
 
 @dataclass(frozen=True)
 class FeedbackWarning:
-    """One piece of feedback. ``kind``: guess, created, nondeterminism, conflict, tail."""
+    """One piece of feedback. ``kind``: guess, created, nondeterminism, conflict, tail, holding, repeats, opener,
+    ruled-out."""
 
-    kind: Literal["guess", "created", "nondeterminism", "conflict", "tail"]
+    kind: Literal["guess", "created", "nondeterminism", "conflict", "tail", "holding", "repeats", "opener",
+                  "ruled-out"]
     recording: int | None
     message: str
     details: tuple[str, ...] = ()
@@ -268,8 +275,8 @@ def minimal_conflict(problem: TraceProblem, time_limit: float = 10.0, budget: fl
 
 def conflict(outcome: Outcome, time_limit: float = 10.0) -> list[FeedbackWarning]:
     """For an infeasible recording, the smallest set of requirements that cannot hold together, in words."""
-    if outcome.result.ok or outcome.result.status is not Status.infeasible:
-        return []
+    if outcome.result.ok or outcome.result.status is not Status.infeasible or outcome.unsafe is not None:
+        return []  # (a recording with no safe program has admissible traces: no requirement is in conflict)
     found = minimal_conflict(outcome.problem, time_limit)
     if not found:
         return []
@@ -292,6 +299,10 @@ def feedback(session: Session, time_limit: float = 10.0) -> tuple[FeedbackWarnin
     """Every warning about ``session``'s synthesis, recording by recording (see the module docstring)."""
     out: list[FeedbackWarning] = []
     for outcome in session.outcomes:
+        out += [FeedbackWarning("opener", outcome.index, f"recording {outcome.index}: {note}")
+                for note in outcome.plan.notes]
+        out += [FeedbackWarning("ruled-out", outcome.index, f"recording {outcome.index}: {note}")
+                for note in outcome.ruled_out]
         if outcome.ok:
             out += guesses(outcome, time_limit)
             out += creations(outcome)
@@ -304,6 +315,7 @@ def feedback(session: Session, time_limit: float = 10.0) -> tuple[FeedbackWarnin
         for finding in nondeterminism(program):
             out.append(FeedbackWarning("nondeterminism", finding.recording, finding.message,
                                        (finding.state,) if finding.state else ()))
+        out += program_warnings(session)
     return tuple(out)
 
 
@@ -311,14 +323,93 @@ def feedback(session: Session, time_limit: float = 10.0) -> tuple[FeedbackWarnin
 
 
 def sketch_tails(session: Session) -> tuple[FeedbackWarning, ...]:
-    """Waypoints sketched after a recording's loop closed: they are not synthesized, so the person is told to
-    record them as a branch (docs/semantics.md, "Waypoints and loop extension")."""
-    return tuple(
-        FeedbackWarning(
-            "tail", o.index,
-            f"recording {o.index}: the sketch goes on after its loop closes; "
-            f"{', '.join(o.waypoints.tail)} not synthesized (record them as a branch)",
-            tuple(o.waypoints.tail),
-        )
-        for o in session.outcomes if o.waypoints.tail
-    )
+    """Waypoints sketched after a recording's loop closed that none of the recording's states visits: they are
+    not synthesized, so the person is told to record them as a branch (docs/semantics.md, "Waypoints and loop
+    extension"). A tail the loop goes through anyway (it repeats the loop) is not reported."""
+    out = []
+    program = session.program
+    for o in session.outcomes:
+        if not o.waypoints.tail:
+            continue
+        missed = tuple(dict.fromkeys(r for r in o.waypoints.tail if not _visited(session, program, o, r)))
+        if missed:
+            out.append(FeedbackWarning(
+                "tail", o.index,
+                f"recording {o.index}: the sketch goes on after its loop closes; "
+                f"{', '.join(missed)} not synthesized (record them as a branch)",
+                missed,
+            ))
+    return tuple(out)
+
+
+def _visited(session: Session, program, outcome: Outcome, region: str) -> bool:
+    """Whether a state of the outcome's recording (or the one it joins) is at ``region`` or inside it."""
+    if program is None or not outcome.ok or outcome.index >= len(program.recordings):
+        return False
+    part = program.recordings[outcome.index]
+    world = outcome.problem.world
+    for state_id in (*part.visits, *(s for s in (part.rejoins, part.returns_to) if s)):
+        location = program.state(state_id).location
+        if location == region or (location in world and world.is_inside(location, region)):
+            return True
+    return False
+
+
+# ---------------------------------------------------------------- what the program does
+
+
+def program_warnings(session: Session) -> list[FeedbackWarning]:
+    """Ways the program ends holding something, and loops that say the same lines forever."""
+    program = session.program
+    if program is None:
+        return []
+    return _holding(session, program) + _repeats(program)
+
+
+def _holding(session: Session, program) -> list[FeedbackWarning]:
+    """Each end of the program (a state with no way out) some run reaches with something in hand."""
+    from tabula.program.simulate import StepGraph, show_value
+    from tabula.verify.configs import ConfigGraph
+
+    configs = ConfigGraph(StepGraph(program, session.domain))
+    carry = next(i for i, v in enumerate(session.domain.state) if v.name == session.domain.carry_variable)
+    held: dict[str, list[str]] = {}
+    for c, config in enumerate(configs.configs):
+        position = configs.position(c)
+        value = config.robot[carry]
+        if position.kind == "wait" and not program.outgoing(position.state) and value not in (None, ""):
+            held.setdefault(position.state, [])
+            if show_value(value) not in held[position.state]:
+                held[position.state].append(show_value(value))
+    out = []
+    for state_id, items in held.items():
+        state = program.state(state_id)
+        things = "something it cannot name" if items == ["unknown"] else ", ".join(items)
+        out.append(FeedbackWarning(
+            "holding", state.recording if state.recording >= 0 else None,
+            f"recording {state.recording}: the program can end at {state.location} still holding {things} "
+            f"(say where to put it)", (state_id, *items),
+        ))
+    return out
+
+
+def _repeats(program) -> list[FeedbackWarning]:
+    """Loops that wait for no event and whose only actions are speech: the robot says them forever."""
+    out = []
+    for part in program.recordings:
+        if part.loop_to is None:
+            continue
+        cycle = part.visits[part.visits.index(part.loop_to):]
+        back = [t for t in program.transitions if t.source == part.visits[-1] and t.target == part.loop_to]
+        actions = [a for v in cycle for a in program.state(v).actions]
+        spoken = all(a.args and all(isinstance(x, Speech) for x in a.args) for a in actions)
+        if not actions or any(t.event is not None for t in back) or not spoken:
+            continue
+        lines = tuple(dict.fromkeys(x.text for a in actions for x in a.args))  # type: ignore[union-attr]
+        said = ", ".join(repr(line) for line in lines)
+        out.append(FeedbackWarning(
+            "repeats", part.index,
+            f"recording {part.index}: the program says {said} over and over, forever, waiting for nothing "
+            f"(say it once without a loop, or start it on an event)", lines,
+        ))
+    return out

@@ -11,25 +11,29 @@ main program (recording 0: "When I arrive, bring in the groceries.")
   on approach: go to groceries
   1. at groceries: grab(groceries)
   2. at cabinets: put(groceries, cabinets)
-  then repeat from groceries
+  then, on approach: repeat from groceries
 
 Recording *i* depends on the recordings before it (the world they changed, the states it can
-attach to), so adding, removing or replacing a recording re-synthesizes it and those after it;
-results of the recordings before it are kept.
+attach to, the robot state and the world the program leaves there), so adding, removing or replacing a
+recording re-synthesizes it and those after it; results of the recordings before it are kept. Each
+recording's program is checked before it is kept (structure and precondition safety): a rejoin that would
+make it unsafe is ruled out, and a recording with no safe program counts as infeasible.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
 from tabula.errors import InputError, SketchError
 from tabula.model import Case, Domain, Hints, Penalties, PolylineSketch, Recording, World
 from tabula.model.case import MapRef
-from tabula.model.program import Program
+from tabula.model.program import START, Program
+from tabula.program.events import EventPlan, plan_events, starting_hints
 from tabula.sketch import Waypoints, waypoints_from_regions
 from tabula.synthesis import SynthesisResult, TraceProblem, build_problem, get_backend
+from tabula.synthesis.result import Status
 
 __all__ = ["Outcome", "Session", "HintSource"]
 
@@ -45,7 +49,11 @@ def _parse_with_language(utterance: str, domain: Domain, world: World) -> Hints:
 
 @dataclass(frozen=True)
 class Outcome:
-    """What synthesis made of one recording."""
+    """What synthesis made of one recording: its problem and result, the worlds before and after it, and
+    the program with it folded in (None when it has no admissible trace, or no safe one).
+
+    ``ruled_out`` says which rejoins or returns were ruled out because the program would not have been
+    safe with them; ``unsafe`` says why no safe program exists when that is why the result is infeasible."""
 
     index: int
     recording: Recording
@@ -55,10 +63,14 @@ class Outcome:
     result: SynthesisResult
     world_before: World
     world_after: World
+    program: Program | None = None
+    plan: EventPlan = EventPlan()
+    ruled_out: tuple[str, ...] = ()
+    unsafe: str | None = None
 
     @property
     def ok(self) -> bool:
-        return self.result.ok
+        return self.result.ok and self.program is not None
 
 
 class Session:
@@ -89,7 +101,6 @@ class Session:
         self.time_limit = time_limit
         self._recordings: list[Recording] = []
         self._outcomes: list[Outcome] = []
-        self._programs: list[Program] = []  # _programs[i]: the program of outcomes 0..i (all feasible)
 
     @classmethod
     def from_case(cls, case: Case, base_dir: str | Path | None = None, **options) -> "Session":
@@ -120,22 +131,32 @@ class Session:
         return tuple(self._outcomes)
 
     def add_recording(self, recording: Recording) -> Outcome | None:
-        """Append a recording and synthesize it; its outcome, or None after an infeasible one."""
-        self._recordings.append(recording)
-        self._resynthesize(len(self._recordings) - 1)
+        """Append a recording and synthesize it; its outcome, or None after an infeasible one.
+
+        Bad input (a branch that starts nowhere in the program, say) raises and leaves the session as it was;
+        so do :meth:`remove_recording` and :meth:`replace_recording`."""
+        self._edit(len(self._recordings), lambda: self._recordings.append(recording))
         return self._outcomes[-1] if len(self._outcomes) == len(self._recordings) else None
 
     def remove_recording(self, index: int) -> None:
         """Drop recording ``index``; re-synthesize the ones after it."""
         self._check_index(index)
-        del self._recordings[index]
-        self._resynthesize(index)
+        self._edit(index, lambda: self._recordings.__delitem__(index))
 
     def replace_recording(self, index: int, recording: Recording) -> None:
         """Swap recording ``index`` for another; re-synthesize it and the ones after it."""
         self._check_index(index)
-        self._recordings[index] = recording
-        self._resynthesize(index)
+        self._edit(index, lambda: self._recordings.__setitem__(index, recording))
+
+    def _edit(self, start: int, change: Callable[[], None]) -> None:
+        """Apply ``change`` to the recordings and re-synthesize from ``start``; undo both if that raises."""
+        recordings, outcomes = list(self._recordings), list(self._outcomes)
+        change()
+        try:
+            self._resynthesize(start)
+        except Exception:
+            self._recordings, self._outcomes = recordings, outcomes
+            raise
 
     def _check_index(self, index: int) -> None:
         if not 0 <= index < len(self._recordings):
@@ -157,26 +178,14 @@ class Session:
     def program(self) -> Program | None:
         """The program of every recording up to the first that failed (None if the first failed).
 
-        Each recording is folded once: the program after each synthesized prefix is kept until an edit
-        re-synthesizes that prefix (docs/semantics.md, "Program assembly").
-        """
-        from tabula.program.fold import attach
-
-        for o in self._outcomes[len(self._programs):]:
-            if not o.ok:
-                break
-            program = self._programs[-1] if self._programs else None
-            self._programs.append(attach(
-                program, self.domain.name, o.index, o.waypoints.start, o.result.trace, o.hints.trigger,
-                self.domain.move_action, o.recording.utterance, world=o.world_before,
-            ))
-        return self._programs[-1] if self._programs else None
+        Each recording is folded in once, when it is synthesized, and the program checked (structure and
+        precondition safety, docs/semantics.md "Program assembly")."""
+        return next((o.program for o in reversed(self._outcomes) if o.ok), None)
 
     # ------------------------------------------------------------ synthesis
 
     def _resynthesize(self, start: int) -> None:
         del self._outcomes[start:]
-        del self._programs[start:]
         for index in range(start, len(self._recordings)):
             if self._outcomes and not self._outcomes[-1].ok:
                 return
@@ -192,18 +201,79 @@ class Session:
         return waypoints_from_regions(sketch.regions)
 
     def _synthesize(self, index: int) -> Outcome:
+        """Synthesize recording ``index`` and fold it in; a rejoin or return that makes the program unsafe is
+        ruled out and the recording synthesized again, until the program is right or no trace is left."""
+        from tabula.assembly import program_problem, recording_start
+        from tabula.program.fold import attach, listening_states, source_state
+
         recording = self._recordings[index]
         world = self.world
         hints = self.hint_source(recording.utterance, self.domain, world)
         waypoints = self._waypoints(index, recording, world)
-        program = self.program
-        rejoin = tuple(s.location for s in program.states if s.id != "start") if program else ()
         if not (waypoints.points or hints.commands or hints.detached):
             raise SketchError(
                 f"recordings[{index}].sketch", list(waypoints.drawn) or [waypoints.start],
                 "nothing to do: the sketch has no waypoint after its start point and the utterance no command",
             )
-        problem = build_problem(self.domain, world, waypoints, hints, self.penalties, rejoin=rejoin)
-        result = self.backend.solve(problem, time_limit=self.time_limit)
-        after = world.with_objects(result.created) if result.ok else world
-        return Outcome(index, recording, hints, waypoints, problem, result, world, after)
+        program = self.program
+        plan = plan_events(hints, main=program is None)
+        start, problem_world = None, world
+        if program is not None:
+            source = START if plan.scope == "main" else source_state(program, waypoints.start, index, world)
+            found = recording_start(program, self.domain, world, listening_states(program, source, plan.scope))
+            if found is not None:
+                start, problem_world = found.state, found.world
+        forbidden: set[str] = set()
+        ruled_out: list[str] = []
+        while True:
+            problem = build_problem(
+                self.domain, problem_world, waypoints, starting_hints(hints), self.penalties,
+                rejoin=_locations(program), forbidden_rejoin=_locations(program, forbidden, complement=True),
+                start_state=start,
+            )
+            result = self.backend.solve(problem, time_limit=self.time_limit)
+            outcome = Outcome(index, recording, hints, waypoints, problem, result, world, world, None, plan,
+                              tuple(ruled_out))
+            if not result.ok:
+                return outcome
+            folded = attach(
+                program, self.domain.name, index, waypoints.start, result.trace, plan.trigger, self.domain.move_action,
+                recording.utterance, world=world, scope=plan.scope, rearm=plan.rearm, until=plan.until,
+                forbidden=frozenset(forbidden),
+            )
+            worlds = {**{o.index: o.problem.world for o in self._outcomes}, index: problem_world}
+            sketched = {**{o.index: tuple(o.waypoints.points) for o in self._outcomes}, index: tuple(waypoints.points)}
+            wrong = program_problem(folded, self.domain, sketched, worlds)
+            if wrong is None:
+                return replace(outcome, world_after=world.with_objects(result.created), program=folded)
+            part = folded.recordings[-1]
+            joined = part.rejoins or part.returns_to
+            if joined is None:
+                reason = f"no safe program: {wrong}"
+                return replace(outcome, result=_infeasible(result, reason), unsafe=wrong)
+            forbidden.add(joined)
+            ruled_out.append(f"{'rejoining' if part.rejoins else 'returning to'} {_state_name(folded, joined)} would "
+                             f"not be safe ({wrong}); ruled out")
+
+
+def _locations(program: Program | None, states: set[str] | None = None, complement: bool = False) -> tuple[str, ...]:
+    """Locations of the program's states other than start; with ``complement``, those all of whose states
+    are in ``states`` (no state there may be joined)."""
+    if program is None:
+        return ()
+    visits = [s for s in program.states if s.id != START]
+    locations = tuple(dict.fromkeys(s.location for s in visits))
+    if not complement:
+        return locations
+    chosen = states or set()
+    return tuple(loc for loc in locations if all(s.id in chosen for s in visits if s.location == loc))
+
+
+def _state_name(program: Program, state_id: str) -> str:
+    return f"{state_id} ({program.state(state_id).location})"
+
+
+def _infeasible(result: SynthesisResult, reason: str) -> SynthesisResult:
+    """The answer for a recording whose every admissible trace makes an unsafe program."""
+    return result.model_copy(update={"status": Status.infeasible, "trace": None, "cost": None, "created": (),
+                                     "reason": reason})

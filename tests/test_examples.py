@@ -170,7 +170,7 @@ main program (recording 0: "When I arrive, bring in the groceries.")
   on approach: go to groceries
   1. at groceries: grab(groceries)
   2. at cabinets: put(groceries, cabinets)
-  then repeat from groceries
+  then, on approach: repeat from groceries
 """,
     "spill": """\
 main program (recording 0: "")

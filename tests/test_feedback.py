@@ -156,13 +156,15 @@ def test_a_sketch_going_on_after_its_loop_is_reported_apart_from_feedback():
 # ---------------------------------------------------------------- CLI
 
 
-def test_cli_synthesize_warns_of_a_sketch_tail_even_without_feedback(run_cli, tmp_path):
+def test_cli_synthesize_warns_of_a_sketch_tail_and_no_feedback_silences_it(run_cli, tmp_path):
     path = tmp_path / "tail.json"
     path.write_text(json.dumps(TAIL_CASE))
-    r = run_cli("synthesize", path, "--no-feedback")
+    r = run_cli("synthesize", path)
     assert r.code == 0 and r.err == [
         "tabula synthesize: warning: recording 0: the sketch goes on after its loop closes; bedroom not synthesized "
         "(record them as a branch)"]
+    quiet = run_cli("synthesize", path, "--no-feedback")
+    assert quiet.code == 0 and quiet.err == [] and quiet.out == r.out
 
 
 def test_cli_synthesize_prints_warnings_and_keeps_stdout(run_cli):

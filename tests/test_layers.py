@@ -30,7 +30,7 @@ LAYERS: tuple[tuple[str, int, tuple[str, ...]], ...] = (
     ("program", 4, ("tabula.program",)),
     ("picture", 5, ("tabula.picture",)),
     ("verify", 5, ("tabula.verify",)),
-    ("session", 6, ("tabula.session", "tabula.feedback", "tabula.bench", "tabula.audit")),
+    ("session", 6, ("tabula.session", "tabula.feedback", "tabula.bench", "tabula.audit", "tabula.assembly")),
     ("commands", 7, ("tabula.commands",)),
     ("cli", 8, ("tabula.cli",)),
     ("studio", 8, ("tabula.studio",)),

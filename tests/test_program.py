@@ -99,7 +99,7 @@ def test_text_form_reads_as_steps():
         "  on approach: go to groceries",
         "  1. at groceries: grab(groceries)",
         "  2. at cabinets: put(groceries, cabinets)",
-        "  then repeat from groceries",
+        "  then, on approach: repeat from groceries",
     ]
 
 
@@ -110,10 +110,11 @@ def test_unknown_attachment_point_is_bad_input():
     world = World(regions=(Region(name="a"), Region(name="b"), Region(name="c")))
     session = Session(domain, world, hints=lambda u, d, w: Hints())
     session.add_recording(Recording(sketch=RegionSketch(points=(SketchPoint(region="a"), SketchPoint(region="b")))))
-    session.add_recording(Recording(sketch=RegionSketch(points=(SketchPoint(region="c"), SketchPoint(region="a")))))
+    program = session.program
     with pytest.raises(InputError) as info:
-        session.program
+        session.add_recording(Recording(sketch=RegionSketch(points=(SketchPoint(region="c"), SketchPoint(region="a")))))
     assert info.value.field == "recordings[1].sketch[0]" and info.value.value == "c"
+    assert len(session.recordings) == 1 and session.program == program, "a refused edit leaves the session as it was"
 
 
 # ---------------------------------------------------------------- sessions
@@ -137,14 +138,15 @@ def test_replace_recording_resynthesizes_it_and_later_ones():
     assert session.outcomes[0] is before  # earlier results are kept
     hello = {"say hello": Hints(clauses=(Clause(text="say hello", kind="command", commands=(HELLO,)),))}
     session.hint_source = lambda u, d, w: hello.get(u) or reference_hints(u, d, w)
-    session.replace_recording(0, Recording(utterance="say hello", sketch=session.recordings[0].sketch))
-    assert session.outcomes[0] is not before
-    assert [a.action for a in session.outcomes[0].result.trace.actions][:2] == ["moveTo", "say"]
-    # the branch started at groceries, which the new main program no longer visits
+    # the branch starts at groceries, which a main program saying hello in the garage would not visit
     from tabula.errors import InputError
 
     with pytest.raises(InputError):
-        session.program
+        session.replace_recording(0, Recording(utterance="say hello", sketch=session.recordings[0].sketch))
+    assert session.outcomes[0] is before, "the refused replacement left the session as it was"
+    session.replace_recording(1, Recording(utterance="", sketch=RegionSketch(
+        points=(SketchPoint(region="groceries"), SketchPoint(region="home base")))))
+    assert session.outcomes[0] is before and session.outcomes[1].recording.utterance == ""
 
 
 def test_remove_recording():

@@ -39,12 +39,15 @@ def run(name: str, events=(), steps=50):
 
 
 def test_action_stream_of_the_groceries_loop():
-    sim = run("T8_groceries_conditional", ["approach"], steps=9)
+    # the loop waits for the next arrival at the top of every round (docs/synthesis.md, "Program assembly")
+    sim = run("T8_groceries_conditional", ["approach"] * 3, steps=9)
     assert sim.actions == ("moveTo(groceries)", "grab(groceries)", "moveTo(cabinets)", "put(groceries, cabinets)") * 2 \
         + ("moveTo(groceries)",)
-    assert sim.steps[1].event == "approach" and sim.steps[2].event is None
+    assert sim.steps[1].event == "approach" and sim.steps[2].event is None and sim.steps[5].event == "approach"
     assert [s.robot["carryingItem"] for s in sim.steps[1:5]] == ["", "groceries", "groceries", ""]
     assert sim.end == "limit" and sim.message == "stopped after 9 steps (the step limit)"
+    once = run("T8_groceries_conditional", ["approach"])
+    assert len(once.actions) == 4 and once.end == "waiting" and once.message == "waiting at cabinets for approach"
 
 
 def test_default_step_limit_is_50():
@@ -175,13 +178,13 @@ def test_the_failing_step_of_an_invariant_appears():
 
 
 def test_safety_violations_reproduce_in_simulate():
-    from test_verify import tidy_three_rooms
+    from test_verify import unsafe_tidy_program
 
-    s = tidy_three_rooms()
-    report = verify_session(s)
+    program = unsafe_tidy_program()
+    report = verify_program(program, home())
     assert report.safety.violations
     for v in report.safety.violations:
-        sim = simulate(s.program, s.domain, v.events, len(v.path) - 1)
+        sim = simulate(program, home(), v.events, len(v.path) - 1)
         assert [st.action for st in sim.steps] == [p.position.describe() for p in v.path]
         assert sim.steps[-1].failed == v.failed
 
@@ -234,12 +237,12 @@ def program_file(tmp_path):
 
 
 def test_cli_simulate_text(run_cli, program_file):
-    r = run_cli("simulate", program_file("T8_groceries_conditional"), "--events", "approach", "--steps", "4")
+    r = run_cli("simulate", program_file("T8_groceries_conditional"), "--events", "approach", "--steps", "3")
     assert r.code == 0
     assert r.out[0].split() == ["step", "action", "event", "at", "robot", "state", "after", "the", "step"]
     assert r.out[2].split()[:4] == ["1", "moveTo(groceries)", "approach", "groceries"]
     assert "carryingItem=groceries" in r.out[3]
-    assert r.out[-1] == "end: stopped after 4 steps (the step limit)"
+    assert r.out[-1] == "end: stopped after 3 steps (the step limit)"
 
 
 def test_cli_simulate_json(run_cli, program_file):
@@ -251,10 +254,10 @@ def test_cli_simulate_json(run_cli, program_file):
 
 
 def test_cli_simulate_exit_1_when_a_precondition_fails(run_cli, tmp_path):
-    from test_verify import tidy_three_rooms
+    from test_verify import unsafe_tidy_program
 
     path = tmp_path / "tidy3.json"
-    path.write_text(render_json(tidy_three_rooms().program), encoding="utf-8")
+    path.write_text(render_json(unsafe_tidy_program()), encoding="utf-8")
     r = run_cli("simulate", path, "--events", "to:r1v0")
     assert r.code == 1
     assert any("!! precondition fails: carryingItem" in line for line in r.out)

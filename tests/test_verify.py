@@ -72,13 +72,31 @@ def tidy_three_rooms() -> Session:
     return Session.from_case(parse_case(TIDY_THREE_ROOMS), hints=reference_hints)
 
 
+def unsafe_tidy_program() -> Program:
+    """The program Tabula printed for TIDY_THREE_ROOMS before branches planned from the robot state the program
+    leaves them in: each branch hangs from the bedroom, right after grab(toy), and grabs the toy again."""
+    grab, put = GroundAction(action="grab", args=("toy",)), GroundAction(action="put", args=("toy", "chest"))
+    states = [ProgramState(id=START, location="home base", recording=-1)]
+    for r, room in enumerate(("bedroom", "kitchen", "hallway")):
+        states += [ProgramState(id=f"r{r}v0", location=room, actions=(grab,), recording=r),
+                   ProgramState(id=f"r{r}v1", location="chest", actions=(put,), recording=r)]
+    pairs = [(START, "r0v0"), ("r0v0", "r0v1"), ("r0v0", "r1v0"), ("r1v0", "r1v1"), ("r0v0", "r2v0"), ("r2v0", "r2v1")]
+    parts = tuple(RecordingPart(index=r, kind="main" if r == 0 else "branch", start="home base" if r == 0 else "bedroom",
+                                source=START if r == 0 else "r0v0", visits=(f"r{r}v0", f"r{r}v1"),
+                                utterance="put the toys in the chest") for r in range(3))
+    return Program(domain="home", states=tuple(states), transitions=tuple(Transition(source=a, target=b) for a, b in pairs),
+                   recordings=parts)
+
+
 # ---------------------------------------------------------------- reference cases and examples
 
 # Expected verdicts beyond "structure ok, deterministic, safe" (which every reference case must give).
 REFERENCE_VERDICTS = {
     "T1_groceries": {"always (put -> carrying)": True, "always eventually grab": True,
                      "eventually moveTo(home base)": False, "always (at(kitchen) -> carrying)": True},
-    "T8_groceries_conditional": {"always eventually grab": False, "eventually event(approach) -> always eventually put": True},
+    # the loop waits for "approach" again at the top of every round, so nobody arriving is a run too
+    "T8_groceries_conditional": {"always eventually grab": False, "eventually event(approach) -> always eventually put": False,
+                                 "always (event(approach) -> next grab)": True},
     "T10_groceries_extra_exit_condition": {
         "always (event(hear:exit) -> moveTo(home base))": True,
         "always (at(home base) -> !carrying)": False,  # "stop when I say exit" goes home with the groceries
@@ -104,7 +122,8 @@ def test_every_reference_case_verifies(path):
 
 EXAMPLE_VERDICTS = {
     "groceries": {"always (put -> carrying)": True, "eventually moveTo(home base)": False,
-                  "always (event(approach) -> next always eventually put(groceries, cabinets))": True},
+                  "always (event(approach) -> next always eventually put(groceries, cabinets))": False,
+                  "always (event(approach) -> eventually put(groceries, cabinets))": True},
     "tidy": {"always eventually grab(toy)": True, "always (put -> at(living room))": True,
              "always (grab -> next moveTo(kitchen))": True},
     "spill": {"always (say -> at(beverages_section))": True, "eventually moveTo(cashiers)": False,
@@ -128,22 +147,32 @@ def test_every_example_verifies(path):
 
 
 def test_branches_without_events_are_nondeterministic_and_unsafe():
-    report = verify_session(tidy_three_rooms())
+    from tabula.model.load import load_domain
+
+    report = verify_program(unsafe_tidy_program(), load_domain("home"))
     assert not report.errors
     [warning] = report.warnings
     assert warning.check == "nondeterminism" and warning.state == "r0v0"
     assert "3 ways out without an event" in warning.message
     # each branch starts right after grab(toy) in the bedroom: its own grab breaks "carrying nothing"
     found = [(v.state, v.action) for v in report.safety.violations]
-    assert found[:2] == [("r1v0", "grab(toy)"), ("r2v0", "grab(toy)")]
-    # (a branch that returns to the main chest state repeats its put with empty hands: a third finding,
-    # reported as a bug of tabula/program/fold.py's returns_to)
+    assert found == [("r1v0", "grab(toy)"), ("r2v0", "grab(toy)")]
     v = report.safety.violations[0]
     assert [s.position.describe() for s in v.path] == ["start", "moveTo(bedroom)", "grab(toy)", "moveTo(kitchen)",
                                                          "grab(toy)"]
     assert v.path[-1].failed and "carryingItem" in v.failed[0]
     assert v.events == ("to:r1v0",)
     assert not report.ok
+
+
+def test_branches_plan_from_the_robot_state_the_program_leaves():
+    """The same three recordings synthesized now: each branch starts with the toy in hand, so it only puts it away."""
+    session = tidy_three_rooms()
+    assert [o.problem.initial_state[2] for o in session.outcomes] == ["", "toy", "toy"]
+    report = verify_session(session)
+    assert report.ok and [w.state for w in report.warnings] == ["r0v0"]  # still nondeterministic, now safe
+    assert [a.action for p in session.program.recordings[1:] for v in p.visits
+            for a in session.program.state(v).actions] == ["put", "put"]
 
 
 def test_a_guarded_branch_beside_the_main_way_is_deterministic():
@@ -251,7 +280,7 @@ def test_cli_failing_property_exits_1_with_counterexample(run_cli, program_file)
 
 def test_cli_unsafe_program_exits_1(run_cli, tmp_path):
     path = tmp_path / "unsafe.json"
-    path.write_text(render_json(tidy_three_rooms().program), encoding="utf-8")
+    path.write_text(render_json(unsafe_tidy_program()), encoding="utf-8")
     r = run_cli("verify", path)
     assert r.code == 1
     assert "safety: FAILS" in r.out and "determinism: warning (nondeterminism is reported, not a failure)" in r.out

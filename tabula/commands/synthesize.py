@@ -23,7 +23,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--time-limit", type=float, default=None, help="seconds per recording")
     parser.add_argument("--stats", action="store_true", help="print cost and solver statistics to stderr")
     parser.add_argument("--no-feedback", action="store_true",
-                        help="skip the feedback warnings (guessed holes, created objects, nondeterminism, conflicts)")
+                        help="skip the feedback warnings (guessed holes, created objects, nondeterminism, conflicts, "
+                             "sketch tails)")
 
 
 def render(program, fmt: str) -> str:
@@ -51,8 +52,8 @@ def run(args: argparse.Namespace) -> int:
             cost = f"cost {r.cost.total}" if r.cost else "no trace"
             print(f"recording {o.index}: {r.status.value}, {cost}, {r.stats.nodes} nodes, "
                   f"{r.stats.seconds * 1000:.1f} ms ({r.stats.backend})", file=sys.stderr)
-    _warn(sketch_tails(session))
     if not args.no_feedback:
+        _warn(sketch_tails(session))
         _warn(feedback(session))
     failed = session.failed
     if failed is not None:

@@ -4,7 +4,8 @@ States are visits (a location with its actions) plus one ``start`` state where t
 before anything happens. A transition is unlabelled (the next step follows when the previous
 one ends) or labelled with an event (a trigger such as ``when_approach`` or hearing speech).
 Each recording keeps the part of the program it contributed, so the program can be printed
-per recording (the original system's format) and recordings can be replaced.
+per recording (the original system's format) and recordings can be replaced. How the parts connect is
+docs/semantics.md, "Program assembly".
 """
 
 from __future__ import annotations
@@ -17,10 +18,15 @@ from tabula.model.domain import Frozen
 from tabula.model.hints import ActionCall
 from tabula.model.trace import GroundAction
 
-__all__ = ["ProgramState", "Transition", "RecordingPart", "Program", "START"]
+__all__ = ["ProgramState", "Transition", "RecordingPart", "Program", "START", "Scope"]
 
 START = "start"
 """Id of the state the robot is in before the program's first step."""
+
+
+Scope = Literal["state", "main"]
+"""Where a recording's trigger is heard: ``state``, at the state it hangs from; ``main``, at every state of
+the main program (``start`` and the main recording's visits): "whenever I say stop, ..."."""
 
 
 class ProgramState(Frozen):
@@ -49,10 +55,13 @@ class RecordingPart(Frozen):
     source: str  # the state it hangs from
     trigger: ActionCall | None = None
     visits: tuple[str, ...]  # state ids of its first visits, in trace order
-    loop_to: str | None = None  # state id the lasso closes at
+    loop_to: str | None = None  # state id its last visit goes on to: where the lasso closes (or, "whenever", v0)
     rejoins: str | None = None  # state id of an earlier recording its last move enters
     returns_to: str | None = None  # state id of an earlier recording at the place its last visit is
     utterance: str = ""
+    scope: Scope = "state"  # where its trigger is heard (see Scope)
+    until: tuple[ActionCall, ...] = ()  # events that end its behaviour ("until I say stop"): each visit -> a stop
+    stops: tuple[str, ...] = ()  # state ids of its stops, one per visit and event in ``until`` (visit order)
 
 
 class Program(Frozen):

@@ -3,8 +3,10 @@
 Per recording: a ``PROGRAM (i, main|branch)`` header; for the main recording ``init:`` and the
 first visit; for a branch ``from:`` and its start point; a ``branch condition`` (the trigger)
 and ``branch destination`` when there is one (always for a branch); then each first visit as
-``waypoint:`` with its ``>> acts`` and, if it has a successor, ``goto >>``. The original has no
-returns of a branch to an earlier state, so a return is not printed.
+``waypoint:`` with its ``>> acts`` and, if it has a successor, ``goto >>``. A branch that rejoins an
+earlier state prints, as the original does, the rejoined location as its last waypoint with an empty
+``>> acts`` (its trace ends by moving there). The original has no returns of a branch to an earlier state,
+no branch heard everywhere and no stops, so a return, a scope and stops are not printed (docs/program.md).
 """
 
 from __future__ import annotations
@@ -49,6 +51,8 @@ def _recording(program: Program, part: RecordingPart) -> list[str]:
         lines += ["", f"waypoint: {state.location}", "  >> acts " + " : ".join(_action(a) for a in state.actions)]
         if successor.get(state_id):
             lines.append(f"  goto >> {_location(program, successor[state_id])}")
+    if part.rejoins:
+        lines += ["", f"waypoint: {_location(program, part.rejoins)}", "  >> acts "]
     return lines
 
 

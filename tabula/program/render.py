@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import json
 
-from tabula.model import ActionCall, GroundAction, Speech
-from tabula.model.program import START, Program
+from tabula.model import ActionCall, GroundAction, Hole, Speech
+from tabula.model.program import START, Program, RecordingPart
 
 __all__ = [
     "PROGRAM_FORMAT", "describe_action", "describe_event", "render_json", "program_from_json", "render_dot",
@@ -21,7 +21,8 @@ PROGRAM_FORMAT = "tabula-program/1"
 
 def describe_action(action: GroundAction | ActionCall) -> str:
     """``put(groceries, cabinets)``, ``say("hello")``."""
-    args = [json.dumps(a.text) if isinstance(a, Speech) else str(a) for a in action.args]  # type: ignore[union-attr]
+    args = [json.dumps(a.text) if isinstance(a, Speech) else "_" if isinstance(a, Hole) else str(a)
+            for a in action.args]  # type: ignore[union-attr]
     return f"{action.action}({', '.join(args)})"
 
 
@@ -79,14 +80,21 @@ def render_dot(program: Program) -> str:
     """Graphviz DOT: one box per visit (location, numbered actions), edges labelled with events."""
     lines = ["digraph program {", "  rankdir=LR;", '  node [shape=box, fontname="Helvetica"];',
              '  edge [fontname="Helvetica"];']
+    stops = {s for part in program.recordings for s in part.stops}
     for s in program.states:
         if s.id == START:
             lines.append(f"  {_dot_id(s.id)} [shape=circle, label={_dot_id('start: ' + s.location)}];")
             continue
+        if s.id in stops:
+            lines.append(f"  {_dot_id(s.id)} [shape=octagon, label={_dot_id('stop: ' + s.location)}];")
+            continue
         body = "\\n".join([s.location, *(f"{i}. {describe_action(a)}" for i, a in enumerate(s.actions, 1))])
         lines.append(f"  {_dot_id(s.id)} [label=\"{_escape_label(body)}\"];")
+    everywhere = _heard_everywhere(program)
     for t in program.transitions:
         label = describe_event(t.event)
+        if (t.target, t.event) in everywhere:
+            label += " (anywhere in the main program)"
         attrs = f" [label={_dot_id(label)}]" if label else ""
         lines.append(f"  {_dot_id(t.source)} -> {_dot_id(t.target)}{attrs};")
     lines.append("}")
@@ -97,29 +105,57 @@ def _escape_label(text: str) -> str:
     return text.replace('"', '\\"')
 
 
+def _heard_everywhere(program: Program) -> set[tuple[str, ActionCall | None]]:
+    """(first state, trigger) of the branches heard at every state of the main program."""
+    return {(_first(p), p.trigger) for p in program.recordings if p.scope == "main"}  # type: ignore[misc]
+
+
+def _first(part: RecordingPart) -> str | None:
+    return part.visits[0] if part.visits else part.rejoins
+
+
+def _heading(program: Program, part: RecordingPart) -> str:
+    if part.kind == "main":
+        head = "main program"
+    elif part.scope == "main":
+        head = f"branch {part.index}, heard at every state of the main program"
+    else:
+        head = f"branch {part.index} from {program.state(part.source).location}"
+    return f"{head} (recording {part.index}: {json.dumps(part.utterance)})"
+
+
+def _ending(program: Program, part: RecordingPart) -> str:
+    """The last line of a recording: how it goes on after its last visit."""
+    if part.loop_to:
+        back = next((t for t in program.transitions if t.source == part.visits[-1] and t.target == part.loop_to), None)
+        when = describe_event(back.event) if back is not None else ""
+        place = program.state(part.loop_to).location
+        return f"  then, on {when}: repeat from {place}" if when else f"  then repeat from {place}"
+    target = part.rejoins or part.returns_to
+    if target:
+        return f"  then continue at {program.state(target).location} (recording {program.state(target).recording})"
+    stops = set(part.stops)
+    if part.visits and any(t.source == part.visits[-1] and t.target not in stops for t in program.transitions):
+        return "  then wait for a branch below"
+    return "  then stop"
+
+
 def render_text(program: Program) -> str:
     """A readable listing: per recording, its visits with actions and where each goes next."""
-    names = {s.id: f"{s.location}" for s in program.states}
     lines: list[str] = []
     for part in program.recordings:
-        head = "main program" if part.kind == "main" else f"branch {part.index} from {names[part.source]}"
-        lines.append(f"{head} (recording {part.index}: {json.dumps(part.utterance)})")
+        lines.append(_heading(program, part))
+        first = _first(part)
         for t in program.transitions:
-            if t.source == part.source and (t.target in part.visits or t.target == part.rejoins):
+            if t.source == part.source and t.target == first:
                 when = describe_event(t.event)
-                lines.append(f"  {'on ' + when if when else 'then'}: go to {names[t.target]}")
+                lines.append(f"  {'on ' + when if when else 'then'}: go to {program.state(t.target).location}")
                 break
         for n, state_id in enumerate(part.visits, 1):
             state = program.state(state_id)
             acts = "; ".join(describe_action(a) for a in state.actions) or "(nothing)"
             lines.append(f"  {n}. at {state.location}: {acts}")
-        if part.loop_to:
-            lines.append(f"  then repeat from {names[part.loop_to]}")
-        elif part.rejoins or part.returns_to:
-            target = part.rejoins or part.returns_to
-            lines.append(f"  then continue at {names[target]} (recording {program.state(target).recording})")
-        elif part.visits and any(t.source == part.visits[-1] for t in program.transitions):
-            lines.append("  then wait for a branch below")
-        else:
-            lines.append("  then stop")
+        for event in part.until:
+            lines.append(f"  at any of these steps, on {describe_event(event)}: stop there")
+        lines.append(_ending(program, part))
     return "\n".join(lines) + "\n"

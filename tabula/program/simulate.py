@@ -3,18 +3,21 @@
 A program automaton runs as a sequence of **steps** (documented in ``docs/verify.md``):
 
 * position 0 is the **start**: the robot at the main sketch's start point, in the domain's initial state;
-* entering a state over a transition is one step, the **move** ``moveTo(location)`` (an event on the
-  transition happens first: its postconditions, if the domain gives the trigger any, apply before the move);
-* each action of the state is one step;
+* entering a state over a transition is one step, the **move** ``moveTo(location)``. An event on the
+  transition happens first: the state the move step *starts in* is the state after the event's
+  postconditions (if the domain gives the trigger any), and that one state is what the move's
+  preconditions and the property atoms of the step read (the same state synthesis plans from);
+* each action of a state is one step, ``start`` included (its actions, if a program file gives it any, run
+  right after position 0 and again whenever a transition re-enters ``start``);
 * after a state's last step the robot leaves over a transition. An **event** (a guarded transition) is
   an environment choice; when it does not happen, the robot follows the unguarded transition. A state
   with no unguarded way out **waits**: the event it waits for comes right after the last step, or never;
   never is one more position, ``wait``, that repeats forever (a finished program waits forever too).
 
 Every run is therefore infinite. The robot state carries along every step, into branches too: before a
-step its action's preconditions must hold (one on an undefined variable holds vacuously), after it the
-postconditions define the new state. :class:`StepGraph` is this step structure over positions;
-:func:`simulate` runs it on an event script.
+step its action's preconditions must hold (one on an undefined variable holds vacuously, one on an unknown
+value fails), after it the postconditions define the new state. :class:`StepGraph` is this step structure
+over positions; :func:`simulate` runs it on an event script.
 """
 
 from __future__ import annotations
@@ -26,11 +29,12 @@ from typing import Any, Iterable, Literal
 from tabula.errors import InputError
 from tabula.model import ActionCall, Domain, GroundAction, Hole, ParamRef, Speech
 from tabula.model.program import START, Program, ProgramState, Transition
+from tabula.model.robot import UNKNOWN, is_unknown
 
 __all__ = [
     "RobotState", "Position", "StepGraph", "SimStep", "Simulation", "DEFAULT_STEPS", "event_token", "parse_events",
     "initial_state", "apply_action", "apply_event", "failed_preconditions", "state_dict", "show_value", "simulate",
-    "check_program", "decide", "NO_EVENT", "token_key", "bind_conditions", "script_token",
+    "check_program", "decide", "NO_EVENT", "token_key", "bind_conditions", "script_token", "json_value",
 ]
 
 DEFAULT_STEPS = 50
@@ -39,8 +43,9 @@ DEFAULT_STEPS = 50
 NO_EVENT = "-"
 """Script token: nothing happens at this decision point (follow the unguarded way out, or wait)."""
 
-RobotState = tuple[bool | str | None, ...]
-"""Values of the domain's state variables, in declaration order (None: undefined)."""
+RobotState = tuple[object, ...]
+"""Values of the domain's state variables, in declaration order (None: undefined; see
+:mod:`tabula.model.robot` for the unknown value)."""
 
 
 # ---------------------------------------------------------------- robot state
@@ -53,7 +58,8 @@ def initial_state(domain: Domain, start: str) -> RobotState:
 
 def bind_conditions(domain: Domain, name: str, args: tuple, conditions: dict) -> list[tuple[int, bool | str]]:
     """The pre- or postconditions of action ``name`` called with ``args``, as (variable index, value): parameter
-    references are bound to the arguments, and a condition on an argument that is a hole is left out."""
+    references are bound to the arguments; one bound to a hole (``when_receive(_)``: the item is not known) has
+    the unknown value."""
     schema = domain.action(name)
     index = {v.name: i for i, v in enumerate(domain.state)}
     binding = {p.name: a for p, a in zip(schema.params, args)}
@@ -61,9 +67,9 @@ def bind_conditions(domain: Domain, name: str, args: tuple, conditions: dict) ->
     for var, value in conditions.items():
         if isinstance(value, ParamRef):
             bound = binding.get(value.param)
-            if bound is None or isinstance(bound, Hole):
+            if bound is None:
                 continue
-            value = bound.text if isinstance(bound, Speech) else bound
+            value = UNKNOWN if isinstance(bound, Hole) else bound.text if isinstance(bound, Speech) else bound
         out.append((index[var], value))
     return out
 
@@ -103,17 +109,25 @@ def apply_event(domain: Domain, event: ActionCall, state: RobotState) -> RobotSt
     return _overwrite(state, bind_conditions(domain, event.action, event.args, post))
 
 
-def show_value(value: bool | str | None) -> str:
-    """How a state value prints: ``true``, ``groceries``, ``""`` (nothing), ``undefined``."""
+def show_value(value: object) -> str:
+    """How a state value prints: ``true``, ``groceries``, ``""`` (nothing), ``undefined``, ``unknown``."""
     if value is None:
         return "undefined"
+    if is_unknown(value):
+        return "unknown"
     if isinstance(value, bool):
         return "true" if value else "false"
     return value if value else '""'
 
 
+def json_value(value: object) -> bool | str | None:
+    """A state value in JSON: as it is, and the unknown value as the string ``"?unknown"``."""
+    return "?unknown" if is_unknown(value) else value  # type: ignore[return-value]
+
+
 def state_dict(domain: Domain, state: RobotState) -> dict[str, bool | str | None]:
-    return {v.name: value for v, value in zip(domain.state, state)}
+    """The state by variable name, as JSON values (:func:`json_value`)."""
+    return {v.name: json_value(value) for v, value in zip(domain.state, state)}
 
 
 # ---------------------------------------------------------------- events
@@ -274,14 +288,14 @@ class StepGraph:
         p = self.positions[pid]
         if p.kind == "wait":
             return False
-        n = len(self.states[p.state].actions) if p.kind != "start" else 0
-        return p.kind == "start" or (p.kind == "move" and n == 0) or (p.kind == "act" and p.index == n)
+        n = len(self.states[p.state].actions)
+        return (p.kind in ("start", "move") and n == 0) or (p.kind == "act" and p.index == n)
 
     def _successors(self, p: Position) -> tuple[int, ...]:
         if p.kind == "wait":
             return (p.id,)
-        n = len(self.states[p.state].actions) if p.kind != "start" else 0
-        if p.kind == "move" and n:
+        n = len(self.states[p.state].actions)
+        if p.kind in ("start", "move") and n:
             return (self._act[(p.state, 1)],)
         if p.kind == "act" and p.index < n:
             return (self._act[(p.state, p.index + 1)],)
@@ -290,15 +304,20 @@ class StepGraph:
     def initial_robot_state(self) -> RobotState:
         return initial_state(self.domain, self.states[self.program.initial].location)
 
-    def effect(self, pid: int, before: RobotState) -> tuple[RobotState, tuple[str, ...]]:
-        """The robot state after the step of position ``pid`` starting in ``before``, and the preconditions
-        the step breaks (an event on the move's transition applies first)."""
+    def enter(self, pid: int, before: RobotState) -> RobotState:
+        """The robot state the step of position ``pid`` starts in, when the previous step left ``before``: for
+        a move taken on an event, the state after the event's postconditions (docs/verify.md, "Runs")."""
+        q = self.positions[pid]
+        if q.kind == "move" and q.event is not None:
+            return apply_event(self.domain, q.event, before)
+        return before
+
+    def effect(self, pid: int, state: RobotState) -> tuple[RobotState, tuple[str, ...]]:
+        """The robot state after the step of position ``pid`` that starts in ``state`` (see :meth:`enter`), and
+        the preconditions the step breaks."""
         q = self.positions[pid]
         if q.kind in ("wait", "start"):
-            return before, ()
-        state = before
-        if q.event is not None:
-            state = apply_event(self.domain, q.event, state)
+            return state, ()
         assert q.action is not None
         failed = failed_preconditions(self.domain, q.action, state)
         return apply_action(self.domain, q.action, state), failed
@@ -460,6 +479,6 @@ def simulate(program: Program, domain: Domain, events: Iterable[str] = (), steps
             return Simulation(tuple(out), "done", f"done at {p.location}: the program has no step left", tuple(script))
         if len(out) > steps:
             return Simulation(tuple(out), "limit", f"stopped after {steps} steps (the step limit)", tuple(script))
-        robot, failed = graph.effect(nxt, robot)
+        robot, failed = graph.effect(nxt, graph.enter(nxt, robot))
         out.append(_sim_step(graph, len(out), nxt, robot, failed, notes))
         pid = nxt

@@ -123,13 +123,16 @@ def _resolve(value, binding: dict):
 def _check_conditions_and_cost(problem: TraceProblem, visits: list[_Visit], report: Report) -> None:
     """Rules 4 and 5, and the cost of first visits."""
     domain = problem.domain
-    state = {v.name: v.initial for v in domain.state}
-    state[domain.location_variable] = problem.start
+    state = {v.name: value for v, value in zip(domain.state, problem.initial_state)}  # after the trigger
+    effects = {domain.state[i].name: value for i, value in problem.loop_effects}
+    cycle_start = next((v.location for v in visits if not v.first and not v.existing), None)
     pen = problem.penalties
     n_actions = n_empty = 0
     creations: dict[tuple[str, str], bool] = {}
     previous = problem.start
     for v in visits:
+        if not v.first and v.location == cycle_start:
+            state.update(effects)  # each round of the lasso waits for the trigger again
         for action in [v.move, *v.actions]:
             schema = domain.actions_by_name.get(action.action)
             if schema is None or not schema.is_command or len(schema.params) != len(action.args):

@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 from itertools import product
-from typing import Iterable
+from typing import Iterable, Mapping
 
 from tabula.model import (
     ActionCall,
@@ -26,12 +26,13 @@ from tabula.model import (
     Speech,
     World,
 )
+from tabula.model.robot import UNKNOWN, StateValue
 from tabula.sketch import Waypoints
 
 __all__ = ["Grounded", "TraceProblem", "build_problem", "entity_key", "action_key"]
 
-StateValue = bool | str | None
 State = tuple[StateValue, ...]
+"""Robot-state values in the domain's variable order (None: undefined; ``UNKNOWN``: meets no precondition)."""
 
 
 def entity_key(domain: Domain, name: str) -> tuple:
@@ -74,6 +75,10 @@ class TraceProblem:
 
     ``rejoin`` lists locations of states that earlier recordings' programs already have: an
     attached recording may end by moving to one of them (the existing program goes on from there).
+    ``initial_state`` is the state the recording starts in, after its trigger's effects; ``loop_effects``
+    are those effects again, as ``(variable index, value)``: a lasso waits for the trigger at the top of
+    every round, so the move that closes it, and each later move into the cycle's first visit, starts in
+    the state after them (docs/semantics.md, "Revisits and lassos").
     """
 
     domain: Domain
@@ -91,6 +96,7 @@ class TraceProblem:
     loop_drawn: bool = False
     tail: tuple[str, ...] = ()
     speech: tuple[str, ...] = field(default=())
+    loop_effects: tuple[tuple[int, StateValue], ...] = ()
 
     # ------------------------------------------------------------ lookups
 
@@ -175,6 +181,15 @@ class TraceProblem:
             return state
         new = list(state)
         for i, v in g.post:
+            new[i] = v
+        return tuple(new)
+
+    def rewait(self, state: State) -> State:
+        """The state a round of the lasso starts in: ``state`` after the trigger's effects (``loop_effects``)."""
+        if not self.loop_effects:
+            return state
+        new = list(state)
+        for i, v in self.loop_effects:
             new[i] = v
         return tuple(new)
 
@@ -263,8 +278,16 @@ def build_problem(
     hints: Hints,
     penalties: Penalties | None = None,
     rejoin: Iterable[str] = (),
+    *,
+    start_state: Mapping[str, StateValue] | None = None,
+    forbidden_rejoin: Iterable[str] = (),
 ) -> TraceProblem:
-    """Ground one recording's trace problem (rule 7 move targets, candidate actions, initial state)."""
+    """Ground one recording's trace problem (rule 7 move targets, candidate actions, initial state).
+
+    ``start_state`` is the robot state the recording starts in before its trigger (by variable name;
+    default: the domain's initial state at the start point): a branch starts where the program leaves the
+    robot. ``forbidden_rejoin`` are locations the trace may still visit but not rejoin (a rejoin there would
+    be unsafe, docs/semantics.md "Program assembly")."""
     penalties = penalties or Penalties()
     commands = hints.commands
     _check_hints(domain, commands)
@@ -272,7 +295,9 @@ def build_problem(
     speech = _speech_texts(commands)
     targets = _move_targets(domain, world, waypoints, commands, detached, tuple(rejoin))
     grounded = _ground_actions(domain, world, commands, speech, targets)
-    initial = _initial_state(domain, waypoints.start)
+    effects = _trigger_effects(domain, hints.trigger)
+    initial = _initial_state(domain, waypoints.start, start_state, effects)
+    forbidden = set(forbidden_rejoin)
     return TraceProblem(
         domain=domain,
         world=world,
@@ -284,11 +309,12 @@ def build_problem(
         move_targets=targets,
         candidates=grounded,
         initial_state=initial,
-        rejoin=tuple(dict.fromkeys(rejoin)),
+        rejoin=tuple(r for r in dict.fromkeys(rejoin) if r not in forbidden),
         trigger=hints.trigger,
         loop_drawn=waypoints.loop is not None,
         tail=waypoints.tail,
         speech=speech,
+        loop_effects=effects,
     )
 
 
@@ -415,9 +441,41 @@ def _ground_actions(
     return tuple(grounded)
 
 
-def _initial_state(domain: Domain, start: str) -> State:
-    """The domain's initial state with the location set to the recording's start point."""
+def _trigger_effects(domain: Domain, trigger: ActionCall | None) -> tuple[tuple[int, StateValue], ...]:
+    """The trigger's postconditions as (variable index, value); one bound to a hole is unknown."""
+    if trigger is None or trigger.action not in domain.actions_by_name:
+        return ()
+    schema = domain.action(trigger.action)
+    variable = {v.name: i for i, v in enumerate(domain.state)}
+    binding = {p.name: a for p, a in zip(schema.params, trigger.args)}
+    effects: list[tuple[int, StateValue]] = []
+    for var, value in schema.postconditions.items():
+        if isinstance(value, ParamRef):
+            bound = binding.get(value.param)
+            if bound is None:
+                continue
+            value = UNKNOWN if isinstance(bound, Hole) else bound.text if isinstance(bound, Speech) else bound
+        effects.append((variable[var], value))
+    return tuple(effects)
+
+
+def _initial_state(
+    domain: Domain, start: str, given: Mapping[str, StateValue] | None = None,
+    effects: tuple[tuple[int, StateValue], ...] = (),
+) -> State:
+    """The state the recording starts in: ``given`` (the state the program leaves the robot in), or else the
+    domain's initial state with the location set to the recording's start point; then its trigger's effects
+    (the event happens before the first move, docs/verify.md "Runs")."""
     values: list[StateValue] = []
     for v in domain.state:
-        values.append(start if v.name == domain.location_variable else v.initial)
+        if given is not None:
+            if v.name not in given:
+                from tabula.errors import DomainError
+
+                raise DomainError("start_state", v.name, "the start state gives no value for this variable")
+            values.append(given[v.name])
+        else:
+            values.append(start if v.name == domain.location_variable else v.initial)
+    for i, value in effects:
+        values[i] = value
     return tuple(values)

@@ -13,7 +13,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Sequence
 
-from tabula.program.simulate import Position, RobotState, StepGraph, event_token, script_token, show_value
+from tabula.program.simulate import Position, RobotState, StepGraph, event_token, script_token, show_value, state_dict
 
 __all__ = ["Config", "ConfigGraph", "PathStep", "explore", "path_from_parents"]
 
@@ -30,7 +30,7 @@ def path_from_parents(parent: Sequence[int | None], node: int) -> list[int]:
 
 @dataclass(frozen=True)
 class Config:
-    """A position and the robot state its step starts in."""
+    """A position and the robot state its step starts in (after the event, for a move taken on one)."""
 
     position: int
     robot: RobotState
@@ -51,7 +51,7 @@ class PathStep:
         return {
             "step": self.index, "kind": p.kind, "state": p.state, "location": p.location, "action": p.describe(),
             "event": event_token(p.event) if p.event is not None else None,
-            "robot": {v.name: value for v, value in zip(graph.domain.state, self.robot)},
+            "robot": state_dict(graph.domain, self.robot),
             **({"failed_preconditions": list(self.failed)} if self.failed else {}),
         }
 
@@ -77,7 +77,7 @@ class ConfigGraph:
             if failed:
                 self.failures[c] = failed
             for q in steps.successors[config.position]:
-                nxt = Config(q, after)
+                nxt = Config(q, steps.enter(q, after))
                 n = self.index.get(nxt)
                 if n is None:
                     n = self._add(nxt, c)

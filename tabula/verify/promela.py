@@ -201,8 +201,9 @@ class _Exporter:
                                                                           schema.postconditions)]
 
     def step_body(self, pid: int, q: int, kmax: int) -> str:
-        """The d_step leaving position ``pid`` for ``q``: history, the step's own effects, then ``pos = q``.
-        (A state of the model is a position with the robot state its step starts in.)"""
+        """The d_step leaving position ``pid`` for ``q``: history, the step's own effects, the effects of the event
+        ``q`` is taken on, then ``pos = q``. (A state of the model is a position with the robot state its step
+        starts in, which for a move on an event is the state after the event.)"""
         parts: list[str] = []
         for n in sorted(self.history):
             for d in range(self.history[n], 1, -1):
@@ -214,13 +215,14 @@ class _Exporter:
         if p.kind in ("wait", "start"):
             parts.append("bad = 0")
         else:
-            if p.event is not None and p.event.action in self.domain.actions_by_name:
-                parts.extend(self.assign(p.event))
             schema = self.domain.action(p.action.action)  # type: ignore[union-attr]
             pre = [f"({self.var(i)} == {self.code(None)} || {self.var(i)} == {self._code(value)})"
                    for i, value in bind_conditions(self.domain, p.action.action, p.action.args, schema.preconditions)]  # type: ignore[union-attr]
             parts.append(f"bad = !({' && '.join(pre)})" if pre else "bad = 0")
             parts.extend(self.assign(p.action))
+        nxt = self.steps.positions[q]
+        if nxt.kind == "move" and nxt.event is not None and nxt.event.action in self.domain.actions_by_name:
+            parts.extend(self.assign(nxt.event))  # the state a move on an event starts in is after the event
         parts.append(f"pos = {q}")
         return "; ".join(parts)
 

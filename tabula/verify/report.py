@@ -83,16 +83,18 @@ def verify_program(
     *,
     world: World | None = None,
     waypoints: Mapping[int, Sequence[str]] | None = None,
+    worlds: Mapping[int, World] | None = None,
 ) -> VerificationReport:
     """Check the structure, precondition safety and ``properties`` of a program.
 
     ``world`` gives inside-ness (``at(kitchen)`` holds in the cabinets; a sketched kitchen is matched by
-    a visit of the cabinets); ``waypoints`` (recording index -> sketched regions) enables the regions check.
+    a visit of the cabinets); ``waypoints`` (recording index -> sketched regions) enables the regions check, in
+    the world each recording saw when ``worlds`` gives it (:func:`tabula.verify.structure.check_structure`).
     """
     props = parse_properties(properties, program, domain, world)
     steps = StepGraph(program, domain)
     configs = ConfigGraph(steps)
-    findings = tuple(check_structure(program, waypoints, world))
+    findings = tuple(check_structure(program, waypoints, world, worlds))
     safety = check_safety(configs)
     results = tuple(check_property(configs, p, world) for p in props)
     return VerificationReport(program, findings, safety, results, configs)

@@ -2,7 +2,8 @@
 
 * **reachability** — every state can be reached from ``start`` (error);
 * **dead ends** — a state with no way out that is not a declared end (error); the declared ends are the
-  last visits of recordings that neither loop nor rejoin (or return to) another recording's state;
+  last visits of recordings that neither loop nor rejoin (or return to) another recording's state, and the
+  stops an ending event leads to ("until I say stop");
 * **nondeterminism** — a state with two ways out on the same event, two ways out without an event, or a
   branch attached without an event beside another way out (a *warning*: the program can still run, but
   which way it goes is not determined by what happens). An unguarded way out beside guarded ones is
@@ -10,7 +11,8 @@
   unguarded one is itself an attached branch;
 * **regions** — each sketched region (waypoint) of every recording is matched by the location of one of
   that recording's states (or the state it rejoins or returns to): the location is the region or lies inside it in the
-  world (error). Needs the recordings' waypoints, so it runs only when verifying a case.
+  world that recording saw (``worlds``; else ``world``) (error). Needs the recordings' waypoints, so it runs only
+  when verifying a case.
 """
 
 from __future__ import annotations
@@ -52,8 +54,9 @@ def _continues_at(part) -> str | None:
 
 
 def declared_ends(program: Program) -> set[str]:
-    """Last visits of recordings that neither loop nor rejoin nor return to an earlier state."""
-    return {p.visits[-1] for p in program.recordings if p.visits and _continues_at(p) is None}
+    """Last visits of recordings that neither loop nor rejoin nor return to an earlier state, and stops."""
+    ends = {p.visits[-1] for p in program.recordings if p.visits and _continues_at(p) is None}
+    return ends | {s for p in program.recordings for s in getattr(p, "stops", ())}
 
 
 def _branch_starts(program: Program) -> dict[int, int]:
@@ -109,9 +112,11 @@ def check_structure(
     program: Program,
     waypoints: Mapping[int, Sequence[str]] | None = None,
     world: World | None = None,
+    worlds: Mapping[int, World] | None = None,
 ) -> list[Finding]:
     """Every structural finding of ``program``; ``waypoints`` (recording index -> sketched regions) and
-    ``world`` enable the regions check."""
+    ``world`` enable the regions check; ``worlds`` gives, by recording, the world it saw (a branch sees where
+    the program left the objects it moved) when that differs from ``world``."""
     findings: list[Finding] = []
     graph = to_networkx(program)
     reachable = nx.descendants(graph, program.initial) | {program.initial}
@@ -131,13 +136,15 @@ def check_structure(
                                 program.initial))
     findings.extend(nondeterminism(program))
     if waypoints is not None:
-        findings.extend(_regions(program, waypoints, world))
+        findings.extend(_regions(program, waypoints, world, worlds or {}))
     return findings
 
 
-def _regions(program: Program, waypoints: Mapping[int, Sequence[str]], world: World | None) -> list[Finding]:
+def _regions(program: Program, waypoints: Mapping[int, Sequence[str]], default: World | None,
+             worlds: Mapping[int, World]) -> list[Finding]:
     findings = []
     for part in program.recordings:
+        world = worlds.get(part.index, default)
         states = [*part.visits, *([part.rejoins] if part.rejoins else [])]
         if getattr(part, "returns_to", None):
             states.append(part.returns_to)

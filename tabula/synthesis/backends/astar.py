@@ -249,6 +249,7 @@ class _Search:
         replayed: list[int] = []
         rounds = (self.m - wi) + (self.k - hk) + bin(self.full & ~det).count("1") + 2
         for _ in range(rounds):
+            state = p.rewait(state)  # each round waits for the trigger again
             for pos, index in enumerate(cycle):
                 step = p.candidates[index]
                 if not p.enabled(step, state):

@@ -109,12 +109,17 @@ def _replay_preconditions(enc: Encoding) -> None:
     f, N = enc.formula, enc.bound
     cands = enc.problem.candidates
     f.sink.comment("replay preconditions: a variable not yet written in the cycle has its end value")
+    effects = dict(enc.problem.loop_effects)  # or, when the trigger writes it, the trigger's value
     wrote = {v: FALSE for v in enc.state[N]}
     for i in range(N):
         for g in enc.candidates:
             for v, val in cands[g].pre:
-                if v in enc.state[N]:
+                if v not in enc.state[N]:
+                    continue
+                if v not in effects:
                     f.clause([-enc.replayed[0][i], -enc.act(i, g), wrote[v]] + enc.holds(N, v, val))
+                elif effects[v] is not None and effects[v] != val:
+                    f.clause([-enc.replayed[0][i], -enc.act(i, g), wrote[v]])
         wrote = {v: enc.upper(K("cycle-wrote", i + 1, v), [wrote[v]], [enc.in_cycle[i], enc.writes[i][v]])
                  for v in enc.state[N]}
 

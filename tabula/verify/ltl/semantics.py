@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 from tabula.model import GroundAction, Speech, World
+from tabula.model.robot import is_unknown
 from tabula.program.simulate import Position, RobotState, StepGraph, event_token, token_key
 from tabula.verify.ltl.ast import Atom
 
@@ -76,6 +77,6 @@ class AtomEvaluator:
         if atom.kind == "var":
             have = robot[self.var_index[atom.name]]  # type: ignore[index]
             if atom.value is None:
-                return have is True or (isinstance(have, str) and have != "")
+                return have is True or (isinstance(have, str) and have != "") or is_unknown(have)
             return have == atom.value
         raise ValueError(atom.kind)  # pragma: no cover
