@@ -24,7 +24,7 @@ from tabula.program.render import PROGRAM_FORMAT, program_from_json
 from tabula.session import Outcome, Session
 from tabula.verify import Property, VerificationReport, verify_program
 
-__all__ = ["LoadedProgram", "load_input", "session_waypoints", "verify_session"]
+__all__ = ["LoadedProgram", "load_input", "session_waypoints", "session_worlds", "verify_session"]
 
 
 @dataclass(frozen=True)
@@ -38,6 +38,8 @@ class LoadedProgram:
     world: World | None = None
     waypoints: Mapping[int, tuple[str, ...]] | None = None
     failed: Outcome | None = None
+    worlds: Mapping[int, World] | None = None
+    """The world each recording saw (a branch sees objects where the program left them), for the regions check."""
 
     @property
     def ok(self) -> bool:
@@ -58,12 +60,18 @@ def load_input(path: str | Path, domain_name: str | None = None, backend: str = 
     case = parse_case(data, name=Path(path).stem, base_dir=Path(path).parent)
     session = Session.from_case(case, base_dir=Path(path).parent, backend=backend)
     domain = case.domain if domain_name is None else load_domain(domain_name)
-    return LoadedProgram(session.program, domain, session.world, session_waypoints(session), session.failed)
+    return LoadedProgram(session.program, domain, session.world, session_waypoints(session), session.failed,
+                         session_worlds(session))
 
 
 def session_waypoints(session: Session) -> dict[int, tuple[str, ...]]:
     """Recording index -> its sketched regions (after loop extension), for the synthesized recordings."""
     return {o.index: tuple(o.waypoints.points) for o in session.outcomes if o.ok}
+
+
+def session_worlds(session: Session) -> dict[int, World]:
+    """Recording index -> the world it was synthesized in, for the synthesized recordings."""
+    return {o.index: o.problem.world for o in session.outcomes if o.ok}
 
 
 def verify_session(session: Session, properties: Sequence[str | Property] = ()) -> VerificationReport:
@@ -72,4 +80,4 @@ def verify_session(session: Session, properties: Sequence[str | Property] = ()) 
     if program is None:
         raise SynthesisError("no program to verify: the first recording has no admissible trace")
     return verify_program(program, session.domain, properties, world=session.world,
-                          waypoints=session_waypoints(session))
+                          waypoints=session_waypoints(session), worlds=session_worlds(session))

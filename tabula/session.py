@@ -24,13 +24,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Mapping
 
 from tabula.errors import InputError, SketchError
 from tabula.model import Case, Domain, Hints, Penalties, PolylineSketch, Recording, World
 from tabula.model.case import MapRef
 from tabula.model.program import START, Program
+from tabula.model.robot import is_unknown
 from tabula.program.events import EventPlan, plan_events, starting_hints
+from tabula.program.render import describe_event
 from tabula.sketch import Waypoints, waypoints_from_regions
 from tabula.synthesis import SynthesisResult, TraceProblem, build_problem, get_backend
 from tabula.synthesis.result import Status
@@ -201,11 +203,7 @@ class Session:
         return waypoints_from_regions(sketch.regions)
 
     def _synthesize(self, index: int) -> Outcome:
-        """Synthesize recording ``index`` and fold it in; a rejoin or return that makes the program unsafe is
-        ruled out and the recording synthesized again, until the program is right or no trace is left."""
-        from tabula.assembly import program_problem, recording_start
-        from tabula.program.fold import attach, listening_states, source_state
-
+        """Synthesize recording ``index`` and fold it into the program (docs/semantics.md, "Program assembly")."""
         recording = self._recordings[index]
         world = self.world
         hints = self.hint_source(recording.utterance, self.domain, world)
@@ -215,43 +213,67 @@ class Session:
                 f"recordings[{index}].sketch", list(waypoints.drawn) or [waypoints.start],
                 "nothing to do: the sketch has no waypoint after its start point and the utterance no command",
             )
+        plan = plan_events(hints, main=self.program is None)
+        draft = Outcome(index, recording, hints, waypoints, None, None, world, world, None, plan)  # type: ignore[arg-type]
+        return self._fold_safely(draft)
+
+    def _start(self, draft: Outcome) -> tuple[Mapping[str, object] | None, World]:
+        """The robot state (before its trigger) and the world a recording plans in: where the program leaves
+        them at the states its trigger is heard at; for the main recording, the initial state and the world."""
+        from tabula.assembly import recording_start
+        from tabula.program.fold import listening_states, source_state
+
         program = self.program
-        plan = plan_events(hints, main=program is None)
-        start, problem_world = None, world
-        if program is not None:
-            source = START if plan.scope == "main" else source_state(program, waypoints.start, index, world)
-            found = recording_start(program, self.domain, world, listening_states(program, source, plan.scope))
-            if found is not None:
-                start, problem_world = found.state, found.world
+        if program is None:
+            return None, draft.world_before
+        source = START if draft.plan.scope == "main" else \
+            source_state(program, draft.waypoints.start, draft.index, draft.world_before)
+        found = recording_start(program, self.domain, draft.world_before,
+                                listening_states(program, source, draft.plan.scope))
+        return (found.state, found.world) if found is not None else (None, draft.world_before)
+
+    def _fold_safely(self, draft: Outcome) -> Outcome:
+        """Solve and fold ``draft``'s recording; a rejoin or return that makes the program wrong (structure or
+        precondition safety) is ruled out and the recording solved (or only folded) again, until the program is
+        right, no admissible trace is left, or nothing is left to rule out (infeasible: no safe program)."""
+        from tabula.assembly import program_problem
+        from tabula.program.fold import attach
+
+        program, plan, world = self.program, draft.plan, draft.world_before
+        start, problem_world = self._start(draft)
+        worlds = {**{o.index: o.problem.world for o in self._outcomes}, draft.index: problem_world}
+        sketched = {**{o.index: tuple(o.waypoints.points) for o in self._outcomes},
+                    draft.index: tuple(draft.waypoints.points)}
         forbidden: set[str] = set()
         ruled_out: list[str] = []
+        outcome, solve = draft, True
         while True:
-            problem = build_problem(
-                self.domain, problem_world, waypoints, starting_hints(hints), self.penalties,
-                rejoin=_locations(program), forbidden_rejoin=_locations(program, forbidden, complement=True),
-                start_state=start,
-            )
-            result = self.backend.solve(problem, time_limit=self.time_limit)
-            outcome = Outcome(index, recording, hints, waypoints, problem, result, world, world, None, plan,
-                              tuple(ruled_out))
-            if not result.ok:
-                return outcome
+            if solve:
+                problem = build_problem(
+                    self.domain, problem_world, draft.waypoints, starting_hints(draft.hints), self.penalties,
+                    rejoin=_locations(program), forbidden_rejoin=_locations(program, forbidden, complement=True),
+                    start_state=start,
+                )
+                outcome = replace(draft, problem=problem, result=self.backend.solve(problem, time_limit=self.time_limit))
+            outcome = replace(outcome, ruled_out=tuple(ruled_out))
+            if not outcome.result.ok:
+                return _explain_unknown(outcome)
             folded = attach(
-                program, self.domain.name, index, waypoints.start, result.trace, plan.trigger, self.domain.move_action,
-                recording.utterance, world=world, scope=plan.scope, rearm=plan.rearm, until=plan.until,
-                forbidden=frozenset(forbidden),
+                program, self.domain.name, draft.index, draft.waypoints.start, outcome.result.trace, plan.trigger,
+                self.domain.move_action, draft.recording.utterance, world=world, scope=plan.scope, rearm=plan.rearm,
+                until=plan.until, forbidden=frozenset(forbidden),
             )
-            worlds = {**{o.index: o.problem.world for o in self._outcomes}, index: problem_world}
-            sketched = {**{o.index: tuple(o.waypoints.points) for o in self._outcomes}, index: tuple(waypoints.points)}
             wrong = program_problem(folded, self.domain, sketched, worlds)
             if wrong is None:
-                return replace(outcome, world_after=world.with_objects(result.created), program=folded)
+                return replace(outcome, world_after=world.with_objects(outcome.result.created), program=folded)
             part = folded.recordings[-1]
             joined = part.rejoins or part.returns_to
             if joined is None:
-                reason = f"no safe program: {wrong}"
-                return replace(outcome, result=_infeasible(result, reason), unsafe=wrong)
+                again = plan.rearm and outcome.result.trace.loop_start is None  # type: ignore[union-attr]
+                why = f"doing it again on {describe_event(plan.trigger)} ('whenever') would not be safe: " if again else ""
+                return replace(outcome, result=_infeasible(outcome.result, f"no safe program: {why}{wrong}"), unsafe=wrong)
             forbidden.add(joined)
+            solve = part.rejoins is not None  # a return is the fold's choice: the same trace, folded again
             ruled_out.append(f"{'rejoining' if part.rejoins else 'returning to'} {_state_name(folded, joined)} would "
                              f"not be safe ({wrong}); ruled out")
 
@@ -267,6 +289,22 @@ def _locations(program: Program | None, states: set[str] | None = None, compleme
         return locations
     chosen = states or set()
     return tuple(loc for loc in locations if all(s.id in chosen for s in visits if s.location == loc))
+
+
+def _explain_unknown(outcome: Outcome) -> Outcome:
+    """An infeasible recording that starts with unknown values says so: it is often why (the item received on
+    ``when_receive(_)`` is not known, so nothing can be done with it)."""
+    result, problem = outcome.result, outcome.problem
+    if result.status is not Status.infeasible:
+        return outcome
+    from_trigger = {i for i, value in problem.loop_effects if is_unknown(value)}
+    notes = [f"{v.name} is unknown when the recording starts ("
+             + (f"after {problem.trigger.describe()}" if i in from_trigger and problem.trigger is not None
+                else "the program gets there in different robot states") + ")"
+             for i, (v, value) in enumerate(zip(problem.domain.state, problem.initial_state)) if is_unknown(value)]
+    if not notes:
+        return outcome
+    return replace(outcome, result=result.model_copy(update={"reason": f"{result.reason}; {'; '.join(notes)}"}))
 
 
 def _state_name(program: Program, state_id: str) -> str:

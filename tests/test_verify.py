@@ -34,26 +34,9 @@ def reference_session(name: str) -> Session:
     return Session.from_case(load_case(path), hints=reference_hints)
 
 
-KNOWN_BUG_ATTACH = ("BUG tabula/program/fold.py _source_state: a polyline sketch yields the region 'entrance' as the "
-                    "attached recording's start, but only a state located exactly there is accepted (the person "
-                    "inside the entrance is not)")
-
-
 @lru_cache(maxsize=None)
-def _example(path: Path):
-    session = Session.from_case(load_case(path), base_dir=path.parent)
-    try:
-        session.program
-    except InputError as exc:
-        return session, str(exc)
-    return session, None
-
-
 def example_session(path: Path) -> Session:
-    session, error = _example(path)
-    if error and "attached recording must start" in error:
-        pytest.xfail(f"{KNOWN_BUG_ATTACH}: {error}")
-    return session
+    return Session.from_case(load_case(path), base_dir=path.parent)
 
 
 TIDY_THREE_ROOMS = {

@@ -47,7 +47,8 @@ def run(args: argparse.Namespace) -> int:
         print(no_trace_message("verify", loaded.failed), file=sys.stderr)
         return 1
     properties = parse_properties(args.property, loaded.program, loaded.domain, loaded.world)
-    report = verify_program(loaded.program, loaded.domain, properties, world=loaded.world, waypoints=loaded.waypoints)
+    report = verify_program(loaded.program, loaded.domain, properties, world=loaded.world, waypoints=loaded.waypoints,
+                            worlds=loaded.worlds)
     spin = None
     if args.spin or args.export_promela:
         from tabula.verify.crosscheck import spin_cross_check

@@ -130,9 +130,11 @@ def _check_conditions_and_cost(problem: TraceProblem, visits: list[_Visit], repo
     n_actions = n_empty = 0
     creations: dict[tuple[str, str], bool] = {}
     previous = problem.start
+    closing: dict | None = None
     for v in visits:
         if not v.first and v.location == cycle_start:
             state.update(effects)  # each round of the lasso waits for the trigger again
+            closing = dict(state) if closing is None else closing
         for action in [v.move, *v.actions]:
             schema = domain.actions_by_name.get(action.action)
             if schema is None or not schema.is_command or len(schema.params) != len(action.args):
@@ -162,6 +164,8 @@ def _check_conditions_and_cost(problem: TraceProblem, visits: list[_Visit], repo
             if target not in problem.world and target not in problem.waypoints and target != problem.start:
                 creations.setdefault((target, previous), False)
         previous = v.location
+    if closing is not None:
+        _check_round(problem, [v for v in visits if v.first], cycle_start, closing, report)
     created = tuple(creations)
     report.created = created
     report.cost = Cost(
@@ -170,6 +174,25 @@ def _check_conditions_and_cost(problem: TraceProblem, visits: list[_Visit], repo
         creations=len(created) * pen.creation,
         duplicate_creations=sum(creations.values()) * pen.duplicate_creation,
     )
+
+
+def _check_round(problem: TraceProblem, firsts: list[_Visit], start: str, state: dict, report: Report) -> None:
+    """Rule 4 for the loop the program repeats forever: one whole round of the cycle from the closing move (the
+    trace may end before it does; every later round starts in the same state)."""
+    domain = problem.domain
+    cycle = firsts[next(i for i, v in enumerate(firsts) if v.location == start):]
+    for v in cycle:
+        for action in [v.move, *v.actions]:
+            schema = domain.actions_by_name[action.action]
+            binding = {p.name: a for p, a in zip(schema.params, action.args)}
+            for var, want in schema.preconditions.items():
+                have = state.get(var)
+                if have is not None and have != _resolve(want, binding):
+                    report.violations.append(f"rule 4: the loop cannot repeat: in a later round, before {action}, "
+                                             f"{var} is {have!r}, not {_resolve(want, binding)!r}")
+                    return
+            for var, value in schema.postconditions.items():
+                state[var] = _resolve(value, binding)
 
 
 def _hint_matches(problem: TraceProblem, action: GroundAction, hint) -> bool:

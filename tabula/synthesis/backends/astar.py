@@ -243,7 +243,7 @@ class _Search:
         p = self.p
         k = node.mark
         cycle = node.cycle
-        if not self.replay_can_finish(node, k, cycle):
+        if not self.replay_can_finish(node, k, cycle) or not self.repeats_forever(node.state, cycle):
             return None
         state, wi, hk, det = node.state, node.wi, node.hk, node.det
         replayed: list[int] = []
@@ -265,6 +265,18 @@ class _Search:
                         has_action=False, goal=True, loop_start=k,
                     )
         return None
+
+    def repeats_forever(self, state: tuple, cycle: tuple[int, ...]) -> bool:
+        """The program runs the cycle forever, past the trace's end: one whole round from the closing move meets
+        every precondition (every later round starts in the same state)."""
+        p = self.p
+        state = p.rewait(state)
+        for index in cycle:
+            step = p.candidates[index]
+            if not p.enabled(step, state):
+                return False
+            state = p.apply(step, state)
+        return True
 
     def replay_can_finish(self, node: Node, k: int, cycle: tuple[int, ...]) -> bool:
         """Quick necessary condition: the cycle holds a match for every remaining requirement."""

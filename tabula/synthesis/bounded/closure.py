@@ -104,7 +104,8 @@ def _round_step(enc: Encoding, name: str, r: int, i: int, before: list[int], hit
 
 
 def _replay_preconditions(enc: Encoding) -> None:
-    """A replayed candidate's precondition holds: on a variable not yet written in the cycle, by the
+    """Every cycle candidate's precondition holds in the replay — the whole round, not only the part the trace
+    replays, since the program repeats the cycle forever: on a variable not yet written in the cycle, by the
     state the first visits end in (a written one was checked in the first visits)."""
     f, N = enc.formula, enc.bound
     cands = enc.problem.candidates
@@ -117,9 +118,9 @@ def _replay_preconditions(enc: Encoding) -> None:
                 if v not in enc.state[N]:
                     continue
                 if v not in effects:
-                    f.clause([-enc.replayed[0][i], -enc.act(i, g), wrote[v]] + enc.holds(N, v, val))
+                    f.clause([-enc.in_cycle[i], -enc.act(i, g), wrote[v]] + enc.holds(N, v, val))
                 elif effects[v] is not None and effects[v] != val:
-                    f.clause([-enc.replayed[0][i], -enc.act(i, g), wrote[v]])
+                    f.clause([-enc.in_cycle[i], -enc.act(i, g), wrote[v]])
         wrote = {v: enc.upper(K("cycle-wrote", i + 1, v), [wrote[v]], [enc.in_cycle[i], enc.writes[i][v]])
                  for v in enc.state[N]}
 
