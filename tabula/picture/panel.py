@@ -64,23 +64,30 @@ class _Reader:
             return f"Recording {i + 1}"
         if part.kind == "main":
             return f"Recording {i + 1}: the main program"
+        if part.scope == "main":
+            return f"Recording {i + 1}: a branch heard at every step of the main program"
         return f"Recording {i + 1}: a branch at {self.at(part.source)}"
 
     def opening(self, part: RecordingPart) -> str:
         event = event_phrase(part.trigger)
         if part.kind == "main":
             return f"waits until {event}, then:" if event else "starts right away:"
+        if event and part.scope == "main":
+            return f"whenever {event}, at any step of the main program:"
         if event:
             return f"when {event} at {self.at(part.source)}:"
         return f"no event: may be taken at any time at {self.at(part.source)} (nondeterministic)"
 
     def ending(self, part: RecordingPart) -> str:
         if part.loop_to:
-            return f"then repeat from {self.at(part.loop_to)}"
+            again = event_phrase(part.trigger) if part.trigger is not None else None
+            return f"then, when {again} again, repeat from {self.at(part.loop_to)}" if again else \
+                f"then repeat from {self.at(part.loop_to)}"
         if part.rejoins or part.returns_to:
             return f"then continue at {self.at(part.rejoins or part.returns_to)}"  # type: ignore[arg-type]
         transitions = self.program.transitions if self.program is not None else ()
-        if part.visits and any(t.source == part.visits[-1] for t in transitions):
+        stops = set(part.stops)
+        if part.visits and any(t.source == part.visits[-1] and t.target not in stops for t in transitions):
             return "then wait for a branch below"
         return "then stop"
 
