@@ -10,17 +10,15 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import pytest
 from conftest import EXAMPLES_DIR, REPO
 
 from tabula.model import ActionCall, Clause, CommandHint, GroundAction, Hints, Speech
-from tabula.model.load import load_case, load_domain
+from tabula.model.load import load_case
 from tabula.model.program import START, Program, ProgramState, RecordingPart, Transition
 from tabula.program.render import render_json
 from tabula.session import Session
 
 CASES = REPO / "tests" / "cases"
-HOME = load_domain("home")
 RECEIVE = ActionCall(action="when_receive", args=("groceries",))
 STOP = ActionCall(action="say", args=(Speech(text="stop"),))
 
@@ -313,14 +311,14 @@ def test_event_plan_of_each_opener():
 def test_a_loop_is_admissible_only_if_it_can_repeat_forever(run_cli, tmp_path):
     """A trace may end before its replay comes round to a grab again; the program does not. The trace that ends
     there (moving back to the cabinets completes the sketch) would grab the toy twice on the robot."""
-    from test_closed_loop import HOME as HOME_DOMAIN, WORLD, sketch
+    from test_closed_loop import HOME, WORLD, sketch
 
     from tabula.model import Recording, Trace
     from tabula.synthesis import evaluate, get_backend
 
     grab = Hints(clauses=(Clause(text="grab the toy", kind="command",
                                  commands=(CommandHint(alternatives=(ActionCall(action="grab", args=("toy",)),)),)),))
-    session = Session(HOME_DOMAIN, WORLD, hints=lambda u, d, w: grab)
+    session = Session(HOME, WORLD, hints=lambda u, d, w: grab)
     session.add_recording(Recording(utterance="grab", sketch=sketch("home base", "cabinets", "living room", "garage",
                                                                      "kitchen")))
     problem = session.outcomes[0].problem

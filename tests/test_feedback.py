@@ -10,8 +10,8 @@ import pytest
 
 from conftest import EXAMPLES, REFERENCE_CASES, REPO
 from reference_hints import REFERENCE_HINTS
-from tabula.model import Clause, CommandHint, ActionCall, Hints
-from tabula.model.load import load_case, parse_case
+from tabula.model import Clause, CommandHint, ActionCall, Hints, Speech
+from tabula.model.load import load_case, load_domain, parse_case
 from tabula.session import Session
 from tabula.synthesis.backends.astar import AStarBackend
 from tabula.feedback import conflict, creations, feedback, guesses, minimal_conflict, sketch_tails
@@ -203,3 +203,29 @@ def test_cli_synthesize_example_tidy(run_cli):
     assert r.code == 0, r.err
     assert "tabula synthesize: warning: recording 0: creates 'toy' at 'bedroom': the world has no 'toy' there " \
            "(add it to the world, or say where it is)" in r.err
+
+
+# ---------------------------------------------------------------- issue 11 warnings
+
+
+def test_ruled_out_rejoins_and_programs_ending_in_hand_are_reported():
+    s = Session.from_case(load_case(REPO / "tests" / "cases" / "badge_rejoin.json"))
+    kinds = [(w.kind, w.recording) for w in feedback(s) if w.kind in ("ruled-out", "holding")]
+    assert kinds == [("ruled-out", 1), ("holding", 1)]
+    [held] = [w for w in feedback(s) if w.kind == "holding"]
+    assert held.details == ("r1v1", "visitor badge")
+
+
+def test_openers_read_other_than_literally_are_reported():
+    from tabula.model import Recording, Region, RegionSketch, SketchPoint, World
+
+    stop = ActionCall(action="say", args=(Speech(text="stop"),))
+    hints = Hints(clauses=(Clause(text="unless I say stop", kind="event", trigger=stop, opener="unless"),
+                           Clause(text="say hello", kind="command",
+                                  commands=(CommandHint(alternatives=(ActionCall(action="say", args=(Speech(text="hello"),)),)),))))
+    s = Session(load_domain("home"), World(regions=(Region(name="home base"), Region(name="kitchen"))),
+                hints=lambda u, d, w: hints)
+    s.add_recording(Recording(utterance="x", sketch=RegionSketch(points=(SketchPoint(region="home base"),
+                                                                         SketchPoint(region="kitchen")))))
+    [w] = [w for w in feedback(s) if w.kind == "opener"]
+    assert w.message.startswith("recording 0: 'unless I say stop' is read as 'until'")

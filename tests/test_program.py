@@ -174,3 +174,62 @@ def test_synthesis_stops_at_an_infeasible_recording():
 def test_put_away_hint_through_a_session_matches_the_problem():
     session = session_of("T1_groceries")
     assert session.outcomes[0].problem.hints == (PUT_AWAY,)
+
+
+# ---------------------------------------------------------------- issue 11: where branches start, what they join
+
+
+def test_merged_start_states_keep_what_they_agree_on():
+    from tabula.model.robot import UNKNOWN, merge_values
+
+    assert merge_values([(True, "kitchen", ""), (True, "kitchen", "toy")]) == (True, "kitchen", UNKNOWN)
+    assert merge_values([(None, "a", "")]) == (None, "a", "")
+    assert merge_values([(None, "a"), ("", "a")]) == (UNKNOWN, "a"), "undefined and nothing differ"
+    assert repr(UNKNOWN) == "unknown" and UNKNOWN != "unknown" and UNKNOWN is not None
+
+
+def test_an_object_put_down_moves_in_the_branch_world():
+    from tabula.assembly import moved
+
+    world = World(regions=(Region(name="stockroom", objects=(WorldObject(name="sign", objects=(WorldObject(name="tag"),)),)),
+                           Region(name="aisle", objects=(WorldObject(name="shelves"),))))
+    after = moved(world, "sign", "shelves")
+    assert after.container_of("sign") == "shelves" and after.container_of("tag") == "sign"
+    assert after.is_inside("sign", "aisle") and not after.is_inside("sign", "stockroom")
+    assert moved(world, "sign", "tag") == world, "not into itself"
+    assert moved(world, "aisle", "stockroom") == world and moved(world, "sign", "nowhere") == world
+
+
+def test_forbidden_states_are_neither_rejoined_nor_returned_to():
+    from tabula.errors import InputError
+    from tabula.model import GroundAction, Trace
+    from tabula.program.fold import attach
+
+    def move(x):
+        return GroundAction(action="moveTo", args=(x,))
+
+    main = attach(None, "home", 0, "home base", Trace(actions=(move("kitchen"), move("garage")), first_visits=2),
+                  None, "moveTo")
+    rejoin = Trace(actions=(move("bedroom"), move("kitchen")), first_visits=1, rejoins=True)
+    assert attach(main, "home", 1, "garage", rejoin, None, "moveTo").recordings[1].rejoins == "r0v0"
+    with pytest.raises(InputError, match="no admissible earlier state"):
+        attach(main, "home", 1, "garage", rejoin, None, "moveTo", forbidden=frozenset({"r0v0"}))
+    back = Trace(actions=(move("bedroom"), move("kitchen")), first_visits=2)
+    assert attach(main, "home", 1, "garage", back, None, "moveTo").recordings[1].returns_to == "r0v0"
+    alone = attach(main, "home", 1, "garage", back, None, "moveTo", forbidden=frozenset({"r0v0"}))
+    assert alone.recordings[1].returns_to is None and alone.outgoing("r1v1") == ()
+
+
+def test_until_adds_a_stop_per_visit_and_they_are_declared_ends():
+    from tabula.model import ActionCall, GroundAction, Speech, Trace
+    from tabula.program.fold import attach
+    from tabula.verify.structure import check_structure, declared_ends
+
+    stop = ActionCall(action="say", args=(Speech(text="stop"),))
+    trace = Trace(actions=tuple(GroundAction(action="moveTo", args=(x,)) for x in ("a", "b", "a")), first_visits=2,
+                  loop_start=0)
+    program = attach(None, "home", 0, "home base", trace, None, "moveTo", until=(stop,))
+    part = program.recordings[0]
+    assert part.stops == ("r0s0", "r0s1") and [program.state(s).location for s in part.stops] == ["a", "b"]
+    assert [(t.source, t.target) for t in program.transitions if t.event == stop] == [("r0v0", "r0s0"), ("r0v1", "r0s1")]
+    assert declared_ends(program) == {"r0s0", "r0s1"} and check_structure(program) == []
