@@ -11,26 +11,32 @@ main program (recording 0: "When I arrive, bring in the groceries.")
   on approach: go to groceries
   1. at groceries: grab(groceries)
   2. at cabinets: put(groceries, cabinets)
-  then repeat from groceries
+  then, on approach: repeat from groceries
 
 Recording *i* depends on the recordings before it (the world they changed, the states it can
-attach to), so adding, removing or replacing a recording re-synthesizes it and those after it;
-results of the recordings before it are kept.
+attach to, the robot state and the world the program leaves there), so adding, removing or replacing a
+recording re-synthesizes it and those after it; results of the recordings before it are kept. Each
+recording's program is checked before it is kept (structure and precondition safety): a rejoin that would
+make it unsafe is ruled out, and a recording with no safe program counts as infeasible.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Mapping
 
 from tabula.errors import InputError, SketchError
 from tabula.model import Case, Domain, Hints, Penalties, PolylineSketch, Recording, World
 from tabula.model.case import MapRef
 from tabula.model.names import RECORDING_LIMIT
-from tabula.model.program import Program
+from tabula.model.program import START, Program
+from tabula.model.robot import is_unknown
+from tabula.program.events import EventPlan, plan_events, starting_hints
+from tabula.program.render import describe_event
 from tabula.sketch import Waypoints, waypoints_from_regions
 from tabula.synthesis import SynthesisResult, TraceProblem, build_problem, get_backend
+from tabula.synthesis.result import Status
 
 __all__ = ["Outcome", "Session", "HintSource"]
 
@@ -46,7 +52,11 @@ def _parse_with_language(utterance: str, domain: Domain, world: World) -> Hints:
 
 @dataclass(frozen=True)
 class Outcome:
-    """What synthesis made of one recording."""
+    """What synthesis made of one recording: its problem and result, the worlds before and after it, and
+    the program with it folded in (None when it has no admissible trace, or no safe one).
+
+    ``ruled_out`` says which rejoins or returns were ruled out because the program would not have been
+    safe with them; ``unsafe`` says why no safe program exists when that is why the result is infeasible."""
 
     index: int
     recording: Recording
@@ -56,10 +66,14 @@ class Outcome:
     result: SynthesisResult
     world_before: World
     world_after: World
+    program: Program | None = None
+    plan: EventPlan = EventPlan()
+    ruled_out: tuple[str, ...] = ()
+    unsafe: str | None = None
 
     @property
     def ok(self) -> bool:
-        return self.result.ok
+        return self.result.ok and self.program is not None
 
 
 class Session:
@@ -90,7 +104,6 @@ class Session:
         self.time_limit = time_limit
         self._recordings: list[Recording] = []
         self._outcomes: list[Outcome] = []
-        self._programs: list[Program] = []  # _programs[i]: the program of outcomes 0..i (all feasible)
 
     @classmethod
     def from_case(cls, case: Case, base_dir: str | Path | None = None, **options) -> "Session":
@@ -121,26 +134,36 @@ class Session:
         return tuple(self._outcomes)
 
     def add_recording(self, recording: Recording) -> Outcome | None:
-        """Append a recording and synthesize it; its outcome, or None after an infeasible one."""
+        """Append a recording and synthesize it; its outcome, or None after an infeasible one.
+
+        Bad input (a branch that starts nowhere in the program, say) raises and leaves the session as it was;
+        so do :meth:`remove_recording` and :meth:`replace_recording`."""
         self._check_recording(recording)
         if len(self._recordings) >= RECORDING_LIMIT:
             raise InputError("recordings", len(self._recordings) + 1, f"at most {RECORDING_LIMIT} recordings")
-        self._recordings.append(recording)
-        self._resynthesize(len(self._recordings) - 1)
+        self._edit(len(self._recordings), lambda: self._recordings.append(recording))
         return self._outcomes[-1] if len(self._outcomes) == len(self._recordings) else None
 
     def remove_recording(self, index: int) -> None:
         """Drop recording ``index``; re-synthesize the ones after it."""
         self._check_index(index)
-        del self._recordings[index]
-        self._resynthesize(index)
+        self._edit(index, lambda: self._recordings.__delitem__(index))
 
     def replace_recording(self, index: int, recording: Recording) -> None:
         """Swap recording ``index`` for another; re-synthesize it and the ones after it."""
         self._check_index(index)
         self._check_recording(recording)
-        self._recordings[index] = recording
-        self._resynthesize(index)
+        self._edit(index, lambda: self._recordings.__setitem__(index, recording))
+
+    def _edit(self, start: int, change: Callable[[], None]) -> None:
+        """Apply ``change`` to the recordings and re-synthesize from ``start``; undo both if that raises."""
+        recordings, outcomes = list(self._recordings), list(self._outcomes)
+        change()
+        try:
+            self._resynthesize(start)
+        except Exception:
+            self._recordings, self._outcomes = recordings, outcomes
+            raise
 
     @staticmethod
     def _check_recording(recording: Recording) -> None:
@@ -169,26 +192,14 @@ class Session:
     def program(self) -> Program | None:
         """The program of every recording up to the first that failed (None if the first failed).
 
-        Each recording is folded once: the program after each synthesized prefix is kept until an edit
-        re-synthesizes that prefix (docs/semantics.md, "Program assembly").
-        """
-        from tabula.program.fold import attach
-
-        for o in self._outcomes[len(self._programs):]:
-            if not o.ok:
-                break
-            program = self._programs[-1] if self._programs else None
-            self._programs.append(attach(
-                program, self.domain.name, o.index, o.waypoints.start, o.result.trace, o.hints.trigger,
-                self.domain.move_action, o.recording.utterance, world=o.world_before,
-            ))
-        return self._programs[-1] if self._programs else None
+        Each recording is folded in once, when it is synthesized, and the program checked (structure and
+        precondition safety, docs/semantics.md "Program assembly")."""
+        return next((o.program for o in reversed(self._outcomes) if o.ok), None)
 
     # ------------------------------------------------------------ synthesis
 
     def _resynthesize(self, start: int) -> None:
         del self._outcomes[start:]
-        del self._programs[start:]
         for index in range(start, len(self._recordings)):
             if self._outcomes and not self._outcomes[-1].ok:
                 return
@@ -204,18 +215,115 @@ class Session:
         return waypoints_from_regions(sketch.regions)
 
     def _synthesize(self, index: int) -> Outcome:
+        """Synthesize recording ``index`` and fold it into the program (docs/semantics.md, "Program assembly")."""
         recording = self._recordings[index]
         world = self.world
         hints = self.hint_source(recording.utterance, self.domain, world)
         waypoints = self._waypoints(index, recording, world)
-        program = self.program
-        rejoin = tuple(s.location for s in program.states if s.id != "start") if program else ()
         if not (waypoints.points or hints.commands or hints.detached):
             raise SketchError(
                 f"recordings[{index}].sketch", list(waypoints.drawn) or [waypoints.start],
                 "nothing to do: the sketch has no waypoint after its start point and the utterance no command",
             )
-        problem = build_problem(self.domain, world, waypoints, hints, self.penalties, rejoin=rejoin)
-        result = self.backend.solve(problem, time_limit=self.time_limit)
-        after = world.with_objects(result.created) if result.ok else world
-        return Outcome(index, recording, hints, waypoints, problem, result, world, after)
+        plan = plan_events(hints, main=self.program is None)
+        draft = Outcome(index, recording, hints, waypoints, None, None, world, world, None, plan)  # type: ignore[arg-type]
+        return self._fold_safely(draft)
+
+    def _start(self, draft: Outcome) -> tuple[Mapping[str, object] | None, World]:
+        """The robot state (before its trigger) and the world a recording plans in: where the program leaves
+        them at the states its trigger is heard at; for the main recording, the initial state and the world."""
+        from tabula.assembly import recording_start
+        from tabula.program.fold import listening_states, source_state
+
+        program = self.program
+        if program is None:
+            return None, draft.world_before
+        source = START if draft.plan.scope == "main" else \
+            source_state(program, draft.waypoints.start, draft.index, draft.world_before)
+        found = recording_start(program, self.domain, draft.world_before,
+                                listening_states(program, source, draft.plan.scope))
+        return (found.state, found.world) if found is not None else (None, draft.world_before)
+
+    def _fold_safely(self, draft: Outcome) -> Outcome:
+        """Solve and fold ``draft``'s recording; a rejoin or return that makes the program wrong (structure or
+        precondition safety) is ruled out and the recording solved (or only folded) again, until the program is
+        right, no admissible trace is left, or nothing is left to rule out (infeasible: no safe program)."""
+        from tabula.assembly import program_problem
+        from tabula.program.fold import attach
+
+        program, plan, world = self.program, draft.plan, draft.world_before
+        start, problem_world = self._start(draft)
+        worlds = {**{o.index: o.problem.world for o in self._outcomes}, draft.index: problem_world}
+        sketched = {**{o.index: tuple(o.waypoints.points) for o in self._outcomes},
+                    draft.index: tuple(draft.waypoints.points)}
+        forbidden: set[str] = set()
+        ruled_out: list[str] = []
+        outcome, solve = draft, True
+        while True:
+            if solve:
+                problem = build_problem(
+                    self.domain, problem_world, draft.waypoints, starting_hints(draft.hints), self.penalties,
+                    rejoin=_locations(program), forbidden_rejoin=_locations(program, forbidden, complement=True),
+                    start_state=start,
+                )
+                outcome = replace(draft, problem=problem, result=self.backend.solve(problem, time_limit=self.time_limit))
+            outcome = replace(outcome, ruled_out=tuple(ruled_out))
+            if not outcome.result.ok:
+                return _explain_unknown(outcome)
+            folded = attach(
+                program, self.domain.name, draft.index, draft.waypoints.start, outcome.result.trace, plan.trigger,
+                self.domain.move_action, draft.recording.utterance, world=world, scope=plan.scope, rearm=plan.rearm,
+                until=plan.until, forbidden=frozenset(forbidden),
+            )
+            wrong = program_problem(folded, self.domain, sketched, worlds)
+            if wrong is None:
+                return replace(outcome, world_after=world.with_objects(outcome.result.created), program=folded)
+            part = folded.recordings[-1]
+            joined = part.rejoins or part.returns_to
+            if joined is None:
+                again = plan.rearm and outcome.result.trace.loop_start is None  # type: ignore[union-attr]
+                why = f"doing it again on {describe_event(plan.trigger)} ('whenever') would not be safe: " if again else ""
+                return replace(outcome, result=_infeasible(outcome.result, f"no safe program: {why}{wrong}"), unsafe=wrong)
+            forbidden.add(joined)
+            solve = part.rejoins is not None  # a return is the fold's choice: the same trace, folded again
+            ruled_out.append(f"{'rejoining' if part.rejoins else 'returning to'} {_state_name(folded, joined)} would "
+                             f"not be safe ({wrong}); ruled out")
+
+
+def _locations(program: Program | None, states: set[str] | None = None, complement: bool = False) -> tuple[str, ...]:
+    """Locations of the program's states other than start; with ``complement``, those all of whose states
+    are in ``states`` (no state there may be joined)."""
+    if program is None:
+        return ()
+    visits = [s for s in program.states if s.id != START]
+    locations = tuple(dict.fromkeys(s.location for s in visits))
+    if not complement:
+        return locations
+    chosen = states or set()
+    return tuple(loc for loc in locations if all(s.id in chosen for s in visits if s.location == loc))
+
+
+def _explain_unknown(outcome: Outcome) -> Outcome:
+    """An infeasible recording that starts with unknown values says so: it is often why (the item received on
+    ``when_receive(_)`` is not known, so nothing can be done with it)."""
+    result, problem = outcome.result, outcome.problem
+    if result.status is not Status.infeasible:
+        return outcome
+    from_trigger = {i for i, value in problem.loop_effects if is_unknown(value)}
+    notes = [f"{v.name} is unknown when the recording starts ("
+             + (f"after {problem.trigger.describe()}" if i in from_trigger and problem.trigger is not None
+                else "the program gets there in different robot states") + ")"
+             for i, (v, value) in enumerate(zip(problem.domain.state, problem.initial_state)) if is_unknown(value)]
+    if not notes:
+        return outcome
+    return replace(outcome, result=result.model_copy(update={"reason": f"{result.reason}; {'; '.join(notes)}"}))
+
+
+def _state_name(program: Program, state_id: str) -> str:
+    return f"{state_id} ({program.state(state_id).location})"
+
+
+def _infeasible(result: SynthesisResult, reason: str) -> SynthesisResult:
+    """The answer for a recording whose every admissible trace makes an unsafe program."""
+    return result.model_copy(update={"status": Status.infeasible, "trace": None, "cost": None, "created": (),
+                                     "reason": reason})

@@ -10,11 +10,11 @@ import pytest
 
 from conftest import EXAMPLES, REFERENCE_CASES, REPO
 from reference_hints import REFERENCE_HINTS
-from tabula.model import Clause, CommandHint, ActionCall, Hints
-from tabula.model.load import load_case, parse_case
+from tabula.model import Clause, CommandHint, ActionCall, Hints, Speech
+from tabula.model.load import load_case, load_domain, parse_case
 from tabula.session import Session
 from tabula.synthesis.backends.astar import AStarBackend
-from tabula.feedback import conflict, creations, feedback, guesses, minimal_conflict, sketch_tails
+from tabula.feedback import conflict, creations, feedback, guesses, minimal_conflict, sketch_tails, synthesis_warnings
 from tabula.synthesis.result import Status
 
 
@@ -156,13 +156,15 @@ def test_a_sketch_going_on_after_its_loop_is_reported_apart_from_feedback():
 # ---------------------------------------------------------------- CLI
 
 
-def test_cli_synthesize_warns_of_a_sketch_tail_even_without_feedback(run_cli, tmp_path):
+def test_cli_synthesize_warns_of_a_sketch_tail_and_no_feedback_silences_it(run_cli, tmp_path):
     path = tmp_path / "tail.json"
     path.write_text(json.dumps(TAIL_CASE))
-    r = run_cli("synthesize", path, "--no-feedback")
+    r = run_cli("synthesize", path)
     assert r.code == 0 and r.err == [
         "tabula synthesize: warning: recording 0: the sketch goes on after its loop closes; bedroom not synthesized "
         "(record them as a branch)"]
+    quiet = run_cli("synthesize", path, "--no-feedback")
+    assert quiet.code == 0 and quiet.err == [] and quiet.out == r.out
 
 
 def test_cli_synthesize_prints_warnings_and_keeps_stdout(run_cli):
@@ -201,3 +203,29 @@ def test_cli_synthesize_example_tidy(run_cli):
     assert r.code == 0, r.err
     assert "tabula synthesize: warning: recording 0: creates 'toy' at 'bedroom': the world has no 'toy' there " \
            "(add it to the world, or say where it is)" in r.err
+
+
+# ---------------------------------------------------------------- issue 11 warnings
+
+
+def test_ruled_out_rejoins_and_programs_ending_in_hand_are_reported():
+    s = Session.from_case(load_case(REPO / "tests" / "cases" / "badge_rejoin.json"))
+    kinds = [(w.kind, w.recording) for w in feedback(s) if w.kind in ("ruled-out", "holding")]
+    assert kinds == [("ruled-out", 1), ("holding", 1)]
+    [held] = [w for w in feedback(s) if w.kind == "holding"]
+    assert held.details == ("r1v1", "visitor badge")
+
+
+def test_openers_read_other_than_literally_are_reported():
+    from tabula.model import Recording, Region, RegionSketch, SketchPoint, World
+
+    stop = ActionCall(action="say", args=(Speech(text="stop"),))
+    hints = Hints(clauses=(Clause(text="unless I say stop", kind="event", trigger=stop, opener="unless"),
+                           Clause(text="say hello", kind="command",
+                                  commands=(CommandHint(alternatives=(ActionCall(action="say", args=(Speech(text="hello"),)),)),))))
+    s = Session(load_domain("home"), World(regions=(Region(name="home base"), Region(name="kitchen"))),
+                hints=lambda u, d, w: hints)
+    s.add_recording(Recording(utterance="x", sketch=RegionSketch(points=(SketchPoint(region="home base"),
+                                                                         SketchPoint(region="kitchen")))))
+    [w] = [w for w in synthesis_warnings(s) if w.kind == "opener"]  # event words: reported even with --no-feedback
+    assert w.message.startswith("recording 0: 'unless I say stop' is read as 'until'")

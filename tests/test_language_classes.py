@@ -142,17 +142,17 @@ def test_synthesis_of_a_patrol_visits_its_place(synthesize):
 
 
 @pytest.mark.parametrize("domain, utterance, expected", [
-    ("home", "Take the toy to the chest", ["grab(toy)", "put(toy, chest)"]),
-    ("home", "Bring the groceries to the kitchen", ["grab(groceries)", "put(groceries, kitchen)"]),
-    ("home", "Carry the toy into the bedroom", ["grab(toy)", "put(toy, bedroom)"]),
-    ("home", "Move the groceries to the cabinets", ["grab(groceries)", "put(groceries, cabinets)"]),
+    ("home", "Take the toy to the chest", ["put(toy, chest)"]),
+    ("home", "Bring the groceries to the kitchen", ["put(groceries, kitchen)"]),
+    ("home", "Carry the toy into the bedroom", ["put(toy, bedroom)"]),
+    ("home", "Move the groceries to the cabinets", ["put(groceries, cabinets)"]),
     ("hospital", "Take the visitor to the elevator", ["moveTo(visitor)", "moveTo(elevator)"]),
     ("hospital", "Escort the visitor to the pharmacy", ["moveTo(visitor)", "moveTo(pharmacy)"]),
     ("hospital", "Walk the visitor to the waiting room", ["moveTo(visitor)", "moveTo(waiting room)"]),
     ("home", "Deliver the message to the person", ["tell(message)"]),
     ("office", "Deliver the message to the person", ["tell(person, message)"]),
-    ("hospital", "Hand the brochure to the visitor", ["grab(brochure)", "put(brochure, visitor)"]),
-    ("hospital", "Give the visitor a brochure", ["grab(brochure)", "put(brochure, visitor)"]),
+    ("hospital", "Hand the brochure to the visitor", ["put(brochure, visitor)"]),
+    ("hospital", "Give the visitor a brochure", ["put(brochure, visitor)"]),
 ])
 def test_roles_follow_the_categories_of_the_domain(run_cli, domain, utterance, expected):
     (clause,) = parsed(run_cli, domain, utterance)

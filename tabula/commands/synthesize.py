@@ -23,7 +23,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--time-limit", type=float, default=None, help="seconds per recording")
     parser.add_argument("--stats", action="store_true", help="print cost and solver statistics to stderr")
     parser.add_argument("--no-feedback", action="store_true",
-                        help="skip the feedback warnings (guessed holes, created objects, nondeterminism, conflicts)")
+                        help="skip the feedback warnings (guessed holes, created objects, nondeterminism, conflicts, "
+                             "sketch tails)")
 
 
 def render(program, fmt: str) -> str:

@@ -3,9 +3,10 @@
 Decided by the categories of the domain (never by the verb alone):
 
 * **delivery** — *take / bring / carry / move / deliver / hand / give / pass / return* X *to / into /
-  onto* Y, or *give / hand* P X, with X of the pick-up action's item category: the pick-up of X, then the
-  put-down of X at Y (Y a place, a container or a person). The pick-up is left out when the command just
-  before is that same pick-up ("grab the groceries and take them to the kitchen").
+  onto* Y, or *give / hand* P X, with X of the pick-up action's item category: the put-down of X at Y (Y a
+  place, a container or a person). The pick-up is not a command of its own: the put-down's precondition
+  makes synthesis insert it where the robot does not already hold X (after "when you receive X" it does), as
+  for "bring in the groceries".
 * **escort** — *take / bring / escort / guide / walk / lead / accompany / show* P *to* Y with P of
   category ``person`` (and not grabbable): a move to P, then a move to Y. A person is never picked up.
 * **narrative delivery** — *deliver / bring / take / give / pass / relay / read* N *to* P with N of an
@@ -88,14 +89,13 @@ class Roles:
         self._tell = tell
 
     def delivery(self, item: EntityMatch, to: EntityMatch, previous: tuple[ActionCall, ...]) -> RoleReading | None:
-        """grab(item), put(item, to) — the grab left out when it was the command just before."""
+        """put(item, to): the pick-up it needs is inferred by synthesis from put's precondition, so a robot that
+        already holds the item (it was handed over) does not pick it up again."""
         grab, put = self.carry.grab, self.carry.put
         if grab is None or put is None or grab.params[0].category not in item.categories:
             return None
-        pick = ActionCall(action=grab.name, args=(item.name,))
         drop = ActionCall(action=put.name, args=(item.name, to.name))
-        hints = (_hint(drop),) if previous == (pick,) else (_hint(pick), _hint(drop))
-        return RoleReading(hints, (item, to), "delivery")
+        return RoleReading((_hint(drop),), (item, to), "delivery")
 
     def escort(self, person: EntityMatch, to: EntityMatch) -> RoleReading | None:
         """moveTo(person), moveTo(to) for a person that is not an item."""
