@@ -35,6 +35,7 @@ from itertools import combinations
 from typing import Literal
 
 from tabula.model import ActionCall, CommandHint, Speech
+from tabula.model.world import entities_of_category
 from tabula.session import Outcome, Session
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status, SynthesisResult
@@ -221,7 +222,7 @@ def _equal_candidates(outcome: Outcome, j: int, alt: ActionCall, hole: int, chos
     time_limit, node_limit = limits
     equal: list[str] = []
     undecided: list[str] = []
-    for candidate in problem.domain.entities_of(alt.args[hole].category):  # type: ignore[union-attr]
+    for candidate in entities_of_category(problem.domain, problem.world, alt.args[hole].category):  # type: ignore[union-attr]
         if candidate == chosen or _surely_dearer(problem, alt, candidate, cost):
             continue
         if budget.spent:

@@ -248,7 +248,8 @@ def test_native_domain_file_relative_to_case(tmp_path: Path):
                                                           recordings=[{"sketch": ["home base", "den"]}])))
     case = load_case(tmp_path / "case.json")
     assert case.domain.name == "mini"
-    assert case.domain.entities_of("room") == ("den",)
+    rooms = case.domain.entities_of("room")
+    assert rooms[0] == "den" and "kitchen" in rooms, "the child's catalog is merged into home's, its own first"
 
 
 def test_native_case_may_carry_a_schema_key(write_case):

@@ -3,7 +3,8 @@
 Names are matched longest first ("directions to the visitor center" before "visitor center"),
 on Porter stems so plurals and singulars meet ("toys" -> toy, "cabinet" -> cabinets). Number
 words count as digits ("aisle one" -> aisle_1). A world name missing from the catalog counts as a
-location (a region also as a room), since every world name is a place the robot can go to. A world name
+location (a region also as a room), since every world name is a place the robot can go to, and has the
+categories the case gives it (a ``mug`` given ``grabbable``), added to a catalog entity's own. A world name
 spelt differently from a catalog name with the same words ("Kitchen", "aisle 1") is the name used,
 with the catalog's categories: it is the place that exists.
 """
@@ -51,7 +52,9 @@ class EntityIndex:
         if world is not None:
             present = set(world.names)
             for name in world.names:
-                self._add_world(name, ("location", "room") if world.is_region(name) else ("location",), catalog - present)
+                own = ("location", "room") if world.is_region(name) else ("location",)
+                self._add_world(name, own + world.categories_of(name), catalog - present)
+                self._extend(name, world.categories_of(name))
         self._longest = max((len(k) for k in self._names), default=0)
 
     @property
@@ -78,6 +81,13 @@ class EntityIndex:
             self._names[key] = (name, owner[1])
             return
         self._add(name, categories)
+
+    def _extend(self, name: str, categories: tuple[str, ...]) -> None:
+        """Add the categories the case gives ``name`` to the indexed entry it owns (a catalog entity's)."""
+        key = tuple(self.key(w) for w in name_words(name))
+        owner = self._names.get(key)
+        if categories and owner is not None and owner[0] == name:
+            self._names[key] = (name, tuple(dict.fromkeys(owner[1] + categories)))
 
     def find(self, tokens: Sequence[Token]) -> list[EntityMatch]:
         """Entities named in ``tokens``, left to right, longest match first, without overlaps."""

@@ -237,6 +237,21 @@ class Domain(Frozen):
     def is_abstract(self, category: str) -> bool:
         return category in self.abstract_categories
 
+    @cached_property
+    def physical_categories(self) -> tuple[str, ...]:
+        """Categories a world object may be given: those of the catalog and of parameters, less abstract ones."""
+        used = {c for e in self.catalog for c in e.categories} | {p.category for a in self.actions for p in a.params}
+        return tuple(sorted(c for c in used if c != SPEECH and not self.is_abstract(c)))
+
+    def category_problem(self, category: str) -> str | None:
+        """Why a world object cannot have ``category`` (unknown, with a did-you-mean, or abstract), or None."""
+        if category == SPEECH or self.is_abstract(category):
+            return "an abstract category (something said or told) cannot be given to a place of the world"
+        if category in self.physical_categories:
+            return None
+        known = set(self.physical_categories)
+        return f"unknown category; known: {', '.join(self.physical_categories)}{_did_you_mean(category, known)}"
+
     def initial_state(self) -> dict[str, bool | str]:
         """The defined part of the initial robot state."""
         return {v.name: v.initial for v in self.state if v.initial is not None}

@@ -36,6 +36,7 @@ __all__ = [
     "load_case",
     "parse_case",
     "parse_domain",
+    "merged_catalog",
     "read_json",
 ]
 
@@ -214,6 +215,14 @@ def _check_chain(key: str, chain: tuple[str, ...], name: str) -> None:
         raise DomainError("domain.extends", name, f"more than {EXTENDS_LIMIT} domains extend one another")
 
 
+def merged_catalog(child: list, parent: list) -> list:
+    """A child domain's catalog merged into its parent's (docs/formats.md, "extends"): the child's entries
+    first, in its order, then the parent's entries the child does not name, in the parent's order. A child
+    entry replaces the parent's entry of the same name (its categories are the child's)."""
+    named = {e.get("name") for e in child if isinstance(e, dict)}
+    return [*child, *(e for e in parent if e["name"] not in named)]
+
+
 def _domain_from_data(data: Any, source: str, base_dir: Path | None, chain: tuple[str, ...]) -> Domain:
     if not isinstance(data, dict):
         raise DomainError("domain", source, "a domain file must hold a JSON object")
@@ -222,6 +231,8 @@ def _domain_from_data(data: Any, source: str, base_dir: Path | None, chain: tupl
     parent = data.pop("extends", None)
     if parent is not None:
         base = _load_domain(parent, base_dir, chain).model_dump(mode="json")
+        if isinstance(data.get("catalog"), list):
+            data["catalog"] = merged_catalog(data["catalog"], base["catalog"])
         for key, value in base.items():
             if key not in ("name", "description"):
                 data.setdefault(key, value)
@@ -404,8 +415,9 @@ def _native_case(data: dict, name: str, base_dir: Path | None, domains: Mapping[
             raise WorldError(f"{where}.name", label, "duplicate region name")
         seen.add(label if isinstance(label, str) else "")
         region = dict(region)
-        region["objects"] = tuple(_native_object(o, f"{where}.objects[{j}]") for j, o in enumerate(_objects(region, where)))
-        regions.append(_build(Region, where, WorldError, **region))
+        region["objects"] = tuple(_native_object(o, f"{where}.objects[{j}]", domain)
+                                  for j, o in enumerate(_objects(region, where)))
+        regions.append(_checked_categories(_build(Region, where, WorldError, **region), domain, where))
     world = _build(World, "world", WorldError, regions=tuple(regions))
     recordings_data = _require(data, "recordings", list)
     if not recordings_data:
@@ -422,14 +434,27 @@ def _native_case(data: dict, name: str, base_dir: Path | None, domains: Mapping[
     )
 
 
-def _native_object(obj: Any, where: str) -> WorldObject:
+def _native_object(obj: Any, where: str, domain: Domain) -> WorldObject:
     if isinstance(obj, str):
         return _build(WorldObject, where, WorldError, name=obj)
     if not isinstance(obj, dict):
         raise CaseFormatError(where, obj, "must be an object or an object name")
     obj = dict(obj)
-    obj["objects"] = tuple(_native_object(o, f"{where}.objects[{i}]") for i, o in enumerate(_objects(obj, where)))
-    return _build(WorldObject, where, WorldError, **obj)
+    obj["objects"] = tuple(_native_object(o, f"{where}.objects[{i}]", domain) for i, o in enumerate(_objects(obj, where)))
+    return _checked_categories(_build(WorldObject, where, WorldError, **obj), domain, where)
+
+
+P = TypeVar("P", Region, WorldObject)
+
+
+def _checked_categories(place: P, domain: Domain, where: str) -> P:
+    """``place``, once each category the case gives it is a physical category of the domain (docs/formats.md,
+    "Object categories"): a misspelt one gets a did-you-mean."""
+    for k, category in enumerate(place.categories):
+        problem = domain.category_problem(category)
+        if problem is not None:
+            raise WorldError(f"{where}.categories[{k}]", category, problem)
+    return place
 
 
 def _native_recording(rec: Any, where: str) -> Recording:

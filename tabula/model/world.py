@@ -1,4 +1,9 @@
-"""World: labelled regions of a map and the objects they hold, nested (a car holds groceries)."""
+"""World: labelled regions of a map and the objects they hold, nested (a car holds groceries).
+
+A region or object may carry **categories** of the domain (``{"name": "mug", "categories": ["grabbable"]}``):
+a world object the catalog lacks then fills holes and takes parameters of those categories, like a catalog
+entity (docs/formats.md, "Object categories").
+"""
 
 from __future__ import annotations
 
@@ -8,10 +13,10 @@ from typing import Iterator, Literal
 from pydantic import Field, StrictBool, model_validator
 
 from tabula.errors import WorldError
-from tabula.model.domain import Frozen
+from tabula.model.domain import Domain, Frozen
 from tabula.model.names import DEPTH_LIMIT, OBJECT_LIMIT, POLYGON_LIMIT, REGION_LIMIT, Coordinate, Name
 
-__all__ = ["WorldObject", "Region", "World", "Point", "MapPoint"]
+__all__ = ["WorldObject", "Region", "World", "Point", "MapPoint", "entity_categories", "entities_of_category"]
 
 Point = tuple[float, float]
 MapPoint = tuple[Coordinate, Coordinate]
@@ -22,21 +27,24 @@ class WorldObject(Frozen):
     """An object in the world; ``objects`` are the objects inside it.
 
     ``placed_by`` says who put it there: the user (it counts for the duplicate-creation penalty)
-    or an earlier synthesis run that created it.
+    or an earlier synthesis run that created it. ``categories`` are domain categories the case gives it.
     """
 
     name: Name
     objects: tuple["WorldObject", ...] = Field(default=(), max_length=OBJECT_LIMIT)
     placed_by: Literal["user", "synthesis"] = "user"
+    categories: tuple[Name, ...] = Field(default=(), max_length=100)
 
 
 class Region(Frozen):
-    """A labelled region of the map. ``polygon`` (map metres) is optional; ``avoid`` marks a no-go zone."""
+    """A labelled region of the map. ``polygon`` (map metres) is optional; ``avoid`` marks a no-go zone;
+    ``categories`` are domain categories the case gives it (a counter region as a ``container``)."""
 
     name: Name
     objects: tuple[WorldObject, ...] = Field(default=(), max_length=OBJECT_LIMIT)
     polygon: tuple[MapPoint, ...] | None = Field(default=None, max_length=POLYGON_LIMIT)
     avoid: StrictBool = False
+    categories: tuple[Name, ...] = Field(default=(), max_length=100)
 
 
 class World(Frozen):
@@ -103,6 +111,27 @@ class World(Frozen):
         for r in self.regions:
             visit(r.objects)
         return found
+
+    @cached_property
+    def _categories(self) -> dict[str, tuple[str, ...]]:
+        """Categories the case gives each region and object that has some."""
+        found: dict[str, tuple[str, ...]] = {}
+        stack: list[Region | WorldObject] = list(self.regions)
+        while stack:
+            node = stack.pop()
+            if node.categories:
+                found[node.name] = node.categories
+            stack.extend(node.objects)
+        return found
+
+    def categories_of(self, name: str) -> tuple[str, ...]:
+        """The categories the case gives region or object ``name``; () when it gives none."""
+        return self._categories.get(name, ())
+
+    @cached_property
+    def categorised(self) -> tuple[str, ...]:
+        """Names of the regions and objects given categories, by name."""
+        return tuple(sorted(self._categories))
 
     @cached_property
     def region_names(self) -> tuple[str, ...]:
@@ -185,3 +214,18 @@ class World(Frozen):
             Region(name=c, objects=grow(c, ())) for c in added if c not in self._containers and c not in created
         )
         return World(regions=regions + new_regions)
+
+
+def entity_categories(domain: Domain, world: World, name: str) -> tuple[str, ...]:
+    """The categories of ``name``: its catalog categories, then those the case gives it in the world."""
+    own = domain.categories_of(name)
+    extra = world.categories_of(name)
+    return tuple(dict.fromkeys(own + extra)) if extra else own
+
+
+def entities_of_category(domain: Domain, world: World, category: str) -> tuple[str, ...]:
+    """Entities of ``category`` in tie-breaking order (docs/semantics.md, "Tie-breaking"): catalog entities
+    in catalog order, then world names the catalog lacks that the case gives the category, by name."""
+    catalog = domain.entities_of(category)
+    extra = [n for n in world.categorised if category in world.categories_of(n) and n not in domain.entities_by_name]
+    return catalog + tuple(extra) if extra else catalog

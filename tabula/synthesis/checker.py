@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from tabula.model import GroundAction, Hole, ParamRef, Speech, Trace
+from tabula.model.world import entity_categories
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Cost
 
@@ -202,7 +203,7 @@ def _hint_matches(problem: TraceProblem, action: GroundAction, hint) -> bool:
         ok = True
         for have, want in zip(action.args, alt.args):
             if isinstance(want, Hole):
-                ok = isinstance(have, str) and want.category in problem.domain.categories_of(have)
+                ok = isinstance(have, str) and want.category in entity_categories(problem.domain, problem.world, have)
             else:
                 ok = have == want
             if not ok:

@@ -26,6 +26,7 @@ from tabula.model import (
     Speech,
     World,
 )
+from tabula.model.world import entities_of_category, entity_categories
 from tabula.model.robot import UNKNOWN, StateValue
 from tabula.sketch import Waypoints
 
@@ -165,7 +166,7 @@ class TraceProblem:
             return False
         for value, wanted in zip(action.args, call.args):
             if isinstance(wanted, Hole):
-                if isinstance(value, Speech) or wanted.category not in self.domain.categories_of(value):
+                if isinstance(value, Speech) or wanted.category not in entity_categories(self.domain, self.world, value):
                     return False
             elif value != wanted:
                 return False
@@ -369,7 +370,7 @@ def _move_targets(
     found.extend(detached)
     for category in _hole_categories(commands):
         if not domain.is_abstract(category):
-            found.extend(domain.entities_of(category))
+            found.extend(entities_of_category(domain, world, category))
     found.extend(rejoin)
     unique = [t for t in dict.fromkeys(found) if not _is_abstract_entity(domain, t)]
     return tuple(sorted(unique, key=lambda t: entity_key(domain, t)))
@@ -381,7 +382,7 @@ def _candidate_values(
 ) -> list[Speech | str]:
     if category == "content":
         return [Speech(text=t) for t in speech]
-    values: list[str] = list(domain.entities_of(category))
+    values: list[str] = list(entities_of_category(domain, world, category))
     for h in commands:
         for alt in h.alternatives:
             if alt.action == action and position < len(alt.args) and isinstance(alt.args[position], str):
