@@ -143,7 +143,8 @@ def test_hospital_offer_to_escort_escort_on_yes_and_return():
     _, program = program_of("hospital")
     offer, escort = program.recordings
     assert visits(program, 0) == [("person", (
-        act("tell", "directions to the visitor center"), act("say", "=would you like me to escort you there")))]
+        act("tell", "person", "directions to the visitor center"),
+        act("say", "=would you like me to escort you there")))], "the hospital's tell names the person told"
     (person,) = offer.visits
     assert escort.source == person and escort.trigger == hear("yes")
     assert visits(program, 1) == [("visitor center", ())]

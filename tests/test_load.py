@@ -10,7 +10,7 @@ import pytest
 
 from conftest import EXAMPLES, EXAMPLES_DIR, REFERENCE, REFERENCE_CASES, REPO, SHIPPED_DOMAINS
 from tabula.errors import CaseFormatError, DomainError, InputError, SketchError, TabulaError
-from tabula.model import Case, PolylineSketch, RegionSketch
+from tabula.model import Case, ParamRef, PolylineSketch, RegionSketch
 from tabula.model.load import (
     DOMAIN_ALIASES,
     NATIVE_FORMAT,
@@ -368,10 +368,13 @@ def test_office_leaves_can_travel_undefined():
 def test_scenario_domain_extends_home(name: str):
     home, domain = load_domain("home"), load_domain(name)
     raw = json.loads((REPO / "domains" / f"{name}.json").read_text())
-    assert raw["extends"] == "home" and "actions" not in raw and "state" not in raw
-    assert domain.actions == home.actions
+    assert raw["extends"] == "home" and [a["name"] for a in raw["actions"]] == ["tell"] and "state" not in raw
+    assert [a.name for a in domain.actions] == [a.name for a in home.actions], "tell replaced where it stands"
+    assert [a for a in domain.actions if a.name != "tell"] == [a for a in home.actions if a.name != "tell"]
+    assert [p.category for p in domain.action("tell").params] == ["person", "narrative"]
     assert domain.state == home.state
     assert domain.catalog != home.catalog
+    assert set(home.entities_by_name) <= set(domain.entities_by_name), "home's catalog is merged in"
     names = [e.name for e in domain.catalog]
     assert names[0] == "home base" and "charging station" in names and "person" in names
     assert domain.categories_of("person") == ("person", "location")
@@ -393,7 +396,7 @@ def test_hospital_catalog():
     for name in ("entrance", "visitor center", "front desk", "lobby", "elevator"):
         assert name in rooms, name
     assert "directions to the visitor center" in hospital.entities_of("narrative")
-    assert hospital.action("tell").preconditions["currLocation"] == "person"
+    assert hospital.action("tell").preconditions["currLocation"] == ParamRef(param="person")
 
 
 def test_domain_file_extends_a_file(tmp_path: Path):

@@ -4,7 +4,7 @@ Each parameter takes the first unused entity of its category, else a pronoun of 
 to exactly one earlier entity of that category (:mod:`tabula.language.pronouns`), else a **hole** of
 that category. A speech parameter takes the verb's speech; an action needing speech when there is none
 is dropped (speech is never invented). Of the filled actions, those using the most of what was said
-(entities plus speech) are kept, in domain order.
+(entities plus speech) are kept, in domain order; of those, the ones leaving fewer holes of an abstract category.
 """
 
 from __future__ import annotations
@@ -60,7 +60,15 @@ def best_filled(domain: Domain, actions: Sequence[str], entities: Sequence[Entit
     """The actions filled with the span's entities and speech; those using the most are kept."""
     filled = [f for f in (fill(domain.action(a), entities, speech, pronouns) for a in actions) if f is not None]
     best = max((f.score for f in filled), default=0)
-    return [f for f in filled if f.score == best]
+    kept = [f for f in filled if f.score == best]
+    fewest = min((_untold(domain, f) for f in kept), default=0)
+    return [f for f in kept if _untold(domain, f) == fewest]
+
+
+def _untold(domain: Domain, filled: Filled) -> int:
+    """Holes of an abstract category (a story nobody named): of equally full alternatives, those with fewer win
+    ("tell the visitor hello" says hello rather than tell the visitor an unnamed story)."""
+    return sum(isinstance(a, Hole) and domain.is_abstract(a.category) for a in filled.call.args)
 
 
 def substitute(domain: Domain, filled: Filled, other: EntityMatch) -> ActionCall | None:

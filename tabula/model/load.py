@@ -36,6 +36,7 @@ __all__ = [
     "load_case",
     "parse_case",
     "parse_domain",
+    "merged_actions",
     "merged_catalog",
     "read_json",
 ]
@@ -223,6 +224,15 @@ def merged_catalog(child: list, parent: list) -> list:
     return [*child, *(e for e in parent if e["name"] not in named)]
 
 
+def merged_actions(child: list, parent: list) -> list:
+    """A child domain's actions merged into its parent's: a child action replaces the parent's action of that
+    name where it stands (domain order, the tie-breaking order, is kept); the child's other actions follow."""
+    given = {a.get("name"): a for a in child if isinstance(a, dict)}
+    kept = [given.get(a["name"], a) for a in parent]
+    parents = {a["name"] for a in parent}
+    return [*kept, *(a for a in child if not isinstance(a, dict) or a.get("name") not in parents)]
+
+
 def _domain_from_data(data: Any, source: str, base_dir: Path | None, chain: tuple[str, ...]) -> Domain:
     if not isinstance(data, dict):
         raise DomainError("domain", source, "a domain file must hold a JSON object")
@@ -233,6 +243,8 @@ def _domain_from_data(data: Any, source: str, base_dir: Path | None, chain: tupl
         base = _load_domain(parent, base_dir, chain).model_dump(mode="json")
         if isinstance(data.get("catalog"), list):
             data["catalog"] = merged_catalog(data["catalog"], base["catalog"])
+        if isinstance(data.get("actions"), list):
+            data["actions"] = merged_actions(data["actions"], base["actions"])
         for key, value in base.items():
             if key not in ("name", "description"):
                 data.setdefault(key, value)
