@@ -9,7 +9,7 @@ program synthesized from them up to date.
 >>> print(render_text(session.program), end="")
 main program (recording 0: "When I arrive, bring in the groceries.")
   on approach: go to groceries
-  1. at groceries: grab(groceries)
+  1. at groceries: grab(groceries) (inferred)
   2. at cabinets: put(groceries, cabinets)
   then, on approach: repeat from groceries
 
@@ -36,6 +36,7 @@ from tabula.program.events import EventPlan, plan_events, starting_hints
 from tabula.program.render import describe_event
 from tabula.sketch import Waypoints, waypoints_from_regions
 from tabula.synthesis import SynthesisResult, TraceProblem, build_problem, get_backend
+from tabula.synthesis.provenance import step_marks
 from tabula.synthesis.result import Status
 
 __all__ = ["Outcome", "Session", "HintSource"]
@@ -274,6 +275,7 @@ class Session:
                 program, self.domain.name, draft.index, draft.waypoints.start, outcome.result.trace, plan.trigger,
                 self.domain.move_action, draft.recording.utterance, world=world, scope=plan.scope, rearm=plan.rearm,
                 until=plan.until, forbidden=frozenset(forbidden),
+                marks=step_marks(outcome.problem, outcome.result.trace),  # type: ignore[arg-type]
             )
             wrong = program_problem(folded, self.domain, sketched, worlds)
             if wrong is None:

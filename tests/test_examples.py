@@ -169,7 +169,7 @@ EXPECTED_TEXT = {
     "groceries": """\
 main program (recording 0: "When I arrive, bring in the groceries.")
   on approach: go to groceries
-  1. at groceries: grab(groceries)
+  1. at groceries: grab(groceries) (inferred)
   2. at cabinets: put(groceries, cabinets)
   then, on approach: repeat from groceries
 """,
@@ -193,7 +193,7 @@ branch 2 from beverages_section (recording 2: "When I say \\"go home\\"")
     "tidy": """\
 main program (recording 0: "Put the toys in the chest.")
   then: go to bedroom
-  1. at bedroom: grab(toy)
+  1. at bedroom: grab(toy) (created)
   2. at kitchen: (nothing)
   3. at hallway: (nothing)
   4. at chest: put(toy, chest)

@@ -161,7 +161,7 @@ def test_roles_follow_the_categories_of_the_domain(run_cli, domain, utterance, e
 
 def test_synthesis_delivers_the_item_where_it_was_said(synthesize):
     result = synthesize("home", "Take the toy to the chest", ["home base", "living room"])
-    assert result.code == 0 and "  2. at chest: put(toy, chest)" in result.out, result.out
+    assert result.code == 0 and "  2. at chest (inferred): put(toy, chest)" in result.out, result.out
 
 
 def test_synthesis_escorts_a_person_and_never_grabs_them(synthesize):

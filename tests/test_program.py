@@ -97,7 +97,7 @@ def test_text_form_reads_as_steps():
     assert text.splitlines() == [
         'main program (recording 0: "when I arrive bring in the groceries")',
         "  on approach: go to groceries",
-        "  1. at groceries: grab(groceries)",
+        "  1. at groceries: grab(groceries) (inferred)",
         "  2. at cabinets: put(groceries, cabinets)",
         "  then, on approach: repeat from groceries",
     ]

@@ -87,7 +87,7 @@ def test_the_groceries_example_built_from_a_blank_grid(studio, run_cli):
     assert "?place" in studio.page.locator("#parse .clause.command").inner_text()  # the hole
     assert studio.synthesize() == "program: 2 steps"
     assert studio.answer()["program"] == cli_program(run_cli, EXAMPLE_PATHS["groceries"])
-    assert studio.steps() == ["1. at groceries: grab(groceries)", "2. at cabinets: put(groceries, cabinets)"]
+    assert studio.steps() == ["1. at groceries: grab(groceries) (inferred)", "2. at cabinets: put(groceries, cabinets)"]
     assert studio.page.locator("#program .entry").inner_text() == "on approach: go to groceries"
     assert studio.case()["recordings"][0]["utterance"] == GROCERIES_UTTERANCE
     ARTEFACTS.mkdir(parents=True, exist_ok=True)

@@ -23,7 +23,7 @@ from tabula.model.hints import ActionCall
 from tabula.model.names import Name
 from tabula.model.trace import GroundAction
 
-__all__ = ["ProgramState", "Transition", "RecordingPart", "Program", "START", "Scope"]
+__all__ = ["ProgramState", "Transition", "RecordingPart", "Program", "START", "Scope", "Mark"]
 
 START = "start"
 """Id of the state the robot is in before the program's first step."""
@@ -34,13 +34,31 @@ Scope = Literal["state", "main"]
 the main program (``start`` and the main recording's visits): "whenever I say stop, ..."."""
 
 
+Mark = Literal["said", "inferred", "created"]
+"""Where a step of a program comes from (docs/program.md, "Marks"): ``said`` — it matches a core command of the
+utterance, covers an entity the utterance names, or is a move matching a sketched waypoint; ``inferred`` — the
+synthesizer inserted it; ``created`` — it creates an object or place in the world."""
+
+
 class ProgramState(Frozen):
-    """A visit: the robot moves to ``location`` and performs ``actions`` in order."""
+    """A visit: the robot moves to ``location`` and performs ``actions`` in order.
+
+    ``marks`` (one per action) and ``move_mark`` (the move into the state) say where each step comes from; a
+    program written before marks existed, the start state and stops have none (``()`` and None).
+    """
 
     id: Name
     location: Name
     actions: tuple[GroundAction, ...] = ()
     recording: StrictInt = Field(ge=-1)  # -1 for the start state
+    marks: tuple[Mark, ...] = ()
+    move_mark: Mark | None = None
+
+    @model_validator(mode="after")
+    def _aligned(self) -> "ProgramState":
+        if self.marks and len(self.marks) != len(self.actions):
+            raise InputError("marks", list(self.marks), f"one mark per action: {len(self.actions)} actions")
+        return self
 
 
 class Transition(Frozen):

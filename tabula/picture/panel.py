@@ -1,7 +1,8 @@
 """The panel under the map that reads the program out, recording by recording.
 
 For each recording: what was said, the sketch's regions, the event its part waits for, its numbered
-steps (the same numbers as on the map) and how it ends ("then repeat from step 1", "then stop").
+steps (the same numbers as on the map; a step not said is marked "(inferred)" or "(created)") and how it ends
+("then repeat from step 1", "then stop").
 """
 
 from __future__ import annotations
@@ -12,14 +13,16 @@ from tabula.model.world import World
 from tabula.picture.layout import AVOID_COLOUR, INK, MARGIN, MUTED, RECORDING_COLOURS, ROW, WHITE
 from tabula.picture.results import CaseResults
 from tabula.picture.scene import Circle, Colour, Poly, Scene, Text
-from tabula.picture.steps import Step, actions_text, event_phrase, steps
+from tabula.picture.steps import Step, event_phrase, marked_actions_text, steps
 from tabula.picture.text import wrap
+from tabula.program.render import marked
 
 __all__ = ["panel"]
 
 INDENT = MARGIN + 34
 LEGEND = ("Sketches start at a dot and follow the arrows. Numbered circles are the program's steps, "
-          "at the region where the robot does them.")
+          "at the region where the robot does them. Steps nobody said are marked (inferred), those that add "
+          "something to the world (created).")
 
 
 class _Rows:
@@ -101,7 +104,8 @@ def _part(rows: _Rows, reader: _Reader, part: RecordingPart, world: World) -> No
         where = step.location
         if where in world and world.region_of(where) != where:
             where = f"{where} (in {world.region_of(where)})"
-        rows.row(f"at {where}: {actions_text(step) or 'nothing to do (passes through)'}", x=INDENT + 30)
+        doing = marked_actions_text(step) or "nothing to do (passes through)"
+        rows.row(f"at {marked(where, step.move_mark)}: {doing}", x=INDENT + 30)
     rows.row(reader.ending(part), bold=True)
 
 

@@ -6,9 +6,9 @@ from dataclasses import dataclass
 
 from tabula.model import Speech
 from tabula.model.program import START, Program
-from tabula.program.render import describe_action, describe_event
+from tabula.program.render import describe_action, describe_event, marked
 
-__all__ = ["Step", "steps", "event_phrase", "actions_text", "objects_text", "short"]
+__all__ = ["Step", "steps", "event_phrase", "actions_text", "marked_actions_text", "objects_text", "short"]
 
 
 @dataclass(frozen=True)
@@ -20,6 +20,8 @@ class Step:
     recording: int
     location: str
     actions: tuple
+    marks: tuple = ()  # one per action: said, inferred or created (docs/program.md, "Marks")
+    move_mark: str | None = None
 
 
 def steps(program: Program | None) -> list[Step]:
@@ -27,7 +29,7 @@ def steps(program: Program | None) -> list[Step]:
     if program is None:
         return []
     visits = (s for s in program.states if s.id != START)
-    return [Step(n, s.id, s.recording, s.location, s.actions) for n, s in enumerate(visits, 1)]
+    return [Step(n, s.id, s.recording, s.location, s.actions, s.marks, s.move_mark) for n, s in enumerate(visits, 1)]
 
 
 def event_phrase(trigger) -> str:
@@ -44,6 +46,12 @@ def event_phrase(trigger) -> str:
 def actions_text(step: Step) -> str:
     """The step's actions, ``grab(toy); put(toy, chest)``."""
     return "; ".join(describe_action(a) for a in step.actions)
+
+
+def marked_actions_text(step: Step) -> str:
+    """The step's actions with the marks of those not said, ``grab(toy) (inferred); put(toy, chest)``."""
+    marks = step.marks or (None,) * len(step.actions)
+    return "; ".join(marked(describe_action(a), m) for a, m in zip(step.actions, marks))
 
 
 def short(text: str, limit: int) -> str:

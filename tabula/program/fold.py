@@ -8,6 +8,7 @@ from typing import AbstractSet, Sequence
 from tabula.errors import InputError
 from tabula.model import ActionCall, GroundAction, Trace, World
 from tabula.model.program import START, Program, ProgramState, RecordingPart, Scope, Transition
+from tabula.synthesis.provenance import VisitMarks
 
 __all__ = ["Visit", "first_visits", "attach", "source_state", "main_states", "listening_states"]
 
@@ -101,6 +102,7 @@ def attach(
     rearm: bool = False,
     until: Sequence[ActionCall] = (),
     forbidden: AbstractSet[str] = frozenset(),
+    marks: Sequence[VisitMarks] = (),
 ) -> Program:
     """The program with one more recording: the main one (``program`` None) or a branch.
 
@@ -108,15 +110,17 @@ def attach(
     ``rearm`` makes a main recording that ends wait for its trigger again; each event of ``until`` leads
     from each visit to a stop. A loop waits for the trigger at the top of every round. A branch whose trace
     moves into an earlier state at the end rejoins it; one that ends, without a loop, where an earlier state
-    with no actions is returns to it. States in ``forbidden`` are neither rejoined nor returned to.
+    with no actions is returns to it. States in ``forbidden`` are neither rejoined nor returned to. ``marks``
+    (one per first visit, :func:`tabula.synthesis.provenance.step_marks`) are stored on the states.
     """
     states = list(program.states) if program else [ProgramState(id=START, location=start, recording=-1)]
     transitions = list(program.transitions) if program else []
     source = START if program is not None and scope == "main" else source_state(program, start, index, world)
     visits = first_visits(trace, move_action)
     ids = [f"r{index}v{i}" for i in range(len(visits))]
-    for state_id, (location, actions) in zip(ids, visits):
-        states.append(ProgramState(id=state_id, location=location, actions=actions, recording=index))
+    for k, (state_id, (location, actions)) in enumerate(zip(ids, visits)):
+        marked = {"marks": marks[k].actions, "move_mark": marks[k].move} if k < len(marks) else {}
+        states.append(ProgramState(id=state_id, location=location, actions=actions, recording=index, **marked))
     loop_to = ids[trace.loop_start] if trace.loop_start is not None else None
     rejoins, returns_to = _joined(program, trace, visits, forbidden)
     if rearm and trigger is not None and loop_to is None and ids:

@@ -10,11 +10,11 @@ import json
 
 from tabula.model import ActionCall, GroundAction, Hole, Speech
 from tabula.model.names import shown
-from tabula.model.program import START, Program, RecordingPart
+from tabula.model.program import START, Program, ProgramState, RecordingPart
 
 __all__ = [
     "PROGRAM_FORMAT", "describe_action", "describe_event", "render_json", "program_from_json", "render_dot",
-    "render_text", "to_networkx",
+    "render_text", "to_networkx", "marked", "state_actions",
 ]
 
 PROGRAM_FORMAT = "tabula-program/1"
@@ -144,8 +144,20 @@ def _ending(program: Program, part: RecordingPart) -> str:
     return "  then stop"
 
 
+def marked(text: str, mark: str | None) -> str:
+    """``text`` followed by its mark when the step was not said: ``grab(groceries) (inferred)``."""
+    return f"{text} ({mark})" if mark in ("inferred", "created") else text
+
+
+def state_actions(state: ProgramState) -> str:
+    """A state's actions with their marks, ``grab(toy) (inferred); put(toy, chest)``, or ``(nothing)``."""
+    marks = state.marks or (None,) * len(state.actions)
+    return "; ".join(marked(describe_action(a), m) for a, m in zip(state.actions, marks)) or "(nothing)"
+
+
 def render_text(program: Program) -> str:
-    """A readable listing: per recording, its visits with actions and where each goes next."""
+    """A readable listing: per recording, its visits with actions (each step not said marked ``(inferred)`` or
+    ``(created)``, docs/program.md "Marks") and where each goes next."""
     lines: list[str] = []
     for part in program.recordings:
         lines.append(_heading(program, part))
@@ -157,8 +169,7 @@ def render_text(program: Program) -> str:
                 break
         for n, state_id in enumerate(part.visits, 1):
             state = program.state(state_id)
-            acts = "; ".join(describe_action(a) for a in state.actions) or "(nothing)"
-            lines.append(f"  {n}. at {shown(state.location)}: {acts}")
+            lines.append(f"  {n}. at {marked(shown(state.location), state.move_mark)}: {state_actions(state)}")
         for event in part.until:
             lines.append(f"  at any of these steps, on {describe_event(event)}: stop there")
         lines.append(_ending(program, part))
