@@ -15,6 +15,8 @@
 * ``opener`` — an event clause whose opener the program cannot say literally ("unless", "before"), and how
   it was read (:mod:`tabula.program.events`).
 * ``ruled-out`` — a rejoin or return synthesis ruled out because the program would not have been safe.
+* ``inferred`` — with ``insert="strict"``, every step the synthesizer inserted (marked ``inferred``): nothing said
+  or sketched names it (:func:`inferred_steps`; docs/language.md, "Adjustable automation").
 * ``conflict`` — for an infeasible recording, a minimal set of its requirements (sketched waypoints, core
   commands, detached entities) that cannot hold together: removing any one of them makes the recording
   feasible. Found by deletion with the exact A* backend (infeasibility is monotone: a trace meeting a
@@ -41,7 +43,7 @@ from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status, SynthesisResult
 
 __all__ = ["FeedbackWarning", "Requirement", "Conflict", "SearchBudget", "feedback", "guesses", "creations", "conflict",
-           "minimal_conflict", "cut_short", "sketch_tails", "unused_words", "reading_notes", "program_warnings",
+           "minimal_conflict", "cut_short", "sketch_tails", "unused_words", "reading_notes", "program_warnings", "inferred_steps",
            "synthesis_warnings", "EXHAUSTIVE_LIMIT",
            "FEEDBACK_NODES", "FEEDBACK_FACTOR"]
 
@@ -52,10 +54,10 @@ EXHAUSTIVE_LIMIT = 6
 @dataclass(frozen=True)
 class FeedbackWarning:
     """One piece of feedback. ``kind``: guess, created, nondeterminism, conflict, tail, unused, cut, holding,
-    repeats, opener, ruled-out."""
+    repeats, opener, ruled-out, inferred."""
 
     kind: Literal["guess", "created", "nondeterminism", "conflict", "tail", "unused", "cut", "holding", "repeats",
-                  "opener", "ruled-out"]
+                  "opener", "ruled-out", "inferred"]
     recording: int | None
     message: str
     details: tuple[str, ...] = ()
@@ -511,12 +513,36 @@ def reading_notes(session: Session) -> tuple[FeedbackWarning, ...]:
                  for o in session.outcomes for note in o.plan.notes)
 
 
+def inferred_steps(session: Session) -> tuple[FeedbackWarning, ...]:
+    """With ``insert="strict"``, one ``inferred`` warning per program step the synthesizer inserted, in program
+    order: the move into a state, or one of its actions (docs/program.md, "Marks")."""
+    program = session.program
+    if session.insert != "strict" or program is None:
+        return ()
+    from tabula.program.render import describe_action
+
+    warnings = []
+    for part in program.recordings:
+        for n, state_id in enumerate(part.visits, 1):
+            state = program.state(state_id)
+            where = f"recording {part.index}: step {n}"
+            if state.move_mark == "inferred":
+                warnings.append(FeedbackWarning("inferred", part.index, f"{where}: the move to {state.location} was "
+                                                f"inferred (neither said nor sketched)", (state.location,)))
+            for action, mark in zip(state.actions, state.marks):
+                if mark == "inferred":
+                    warnings.append(FeedbackWarning("inferred", part.index, f"{where}: {describe_action(action)} at "
+                                                    f"{state.location} was inferred (nothing said names it)",
+                                                    (describe_action(action), state.location)))
+    return tuple(warnings)
+
+
 def synthesis_warnings(session: Session, *, with_feedback: bool = True, time_limit: float = 10.0,
                        budget: SearchBudget | None = None) -> tuple[FeedbackWarning, ...]:
-    """Every warning ``tabula synthesize`` prints (and the studio shows), in that order: unused words and
-    event words read other than literally always — nothing said is dropped silently — then, ``with_feedback``,
-    sketch tails and the feedback of :func:`feedback`."""
-    always = (*unused_words(session), *reading_notes(session))
+    """Every warning ``tabula synthesize`` prints (and the studio shows), in that order: unused words, event words
+    read other than literally and (``insert="strict"``) inferred steps always — nothing said is dropped silently —
+    then, ``with_feedback``, sketch tails and the feedback of :func:`feedback`."""
+    always = (*unused_words(session), *reading_notes(session), *inferred_steps(session))
     if not with_feedback:
         return always
     return (*always, *sketch_tails(session), *feedback(session, time_limit, budget))

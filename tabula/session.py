@@ -36,6 +36,7 @@ from tabula.program.events import EventPlan, plan_events, starting_hints
 from tabula.program.render import describe_event
 from tabula.sketch import Waypoints, waypoints_from_regions
 from tabula.synthesis import SynthesisResult, TraceProblem, build_problem, get_backend
+from tabula.synthesis.automation import DEFAULT_INSERT, check_insert
 from tabula.synthesis.provenance import step_marks
 from tabula.synthesis.result import Status
 
@@ -81,7 +82,8 @@ class Session:
     """Domain + world + recordings -> program, re-synthesized incrementally.
 
     ``hints`` turns utterances into hints (default: :func:`tabula.language.parse_utterance`);
-    ``backend`` names the synthesis backend.
+    ``backend`` names the synthesis backend; ``insert`` (``strict``, ``default``, ``liberal``) how much synthesis
+    may insert that the utterance does not name (:mod:`tabula.synthesis.automation`).
     """
 
     def __init__(
@@ -94,8 +96,10 @@ class Session:
         hints: HintSource | None = None,
         map_ref: MapRef | None = None,
         time_limit: float | None = None,
+        insert: str = DEFAULT_INSERT,
     ) -> None:
         self.domain = domain
+        self.insert = check_insert(insert)
         self.initial_world = world
         self.penalties = penalties or Penalties()
         self.backend = get_backend(backend)
@@ -265,7 +269,7 @@ class Session:
                 problem = build_problem(
                     self.domain, problem_world, draft.waypoints, starting_hints(draft.hints), self.penalties,
                     rejoin=_locations(program), forbidden_rejoin=_locations(program, forbidden, complement=True),
-                    start_state=start,
+                    start_state=start, insert=self.insert,
                 )
                 outcome = replace(draft, problem=problem, result=self.backend.solve(problem, time_limit=self.time_limit))
             outcome = replace(outcome, ruled_out=tuple(ruled_out))

@@ -22,6 +22,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-o", "--output", help="write the program to this file instead of stdout")
     parser.add_argument("--time-limit", type=float, default=None, help="seconds per recording")
     parser.add_argument("--stats", action="store_true", help="print cost and solver statistics to stderr")
+    parser.add_argument("--insert", choices=("strict", "default", "liberal"), default="default",
+                        help="how much synthesis may insert that the utterance does not name: strict (only what a "
+                             "said step needs; every inferred step is reported), default, or liberal (anything, as "
+                             "the original system)")
     parser.add_argument("--no-feedback", action="store_true",
                         help="skip the feedback warnings (guessed holes, created objects, nondeterminism, conflicts, "
                              "sketch tails)")
@@ -48,7 +52,8 @@ def run(args: argparse.Namespace) -> int:
 
     check_output(args.output)  # before the work, not after it
     case = load_case(args.case)
-    session = Session.from_case(case, Path(args.case).parent, backend=args.backend, time_limit=args.time_limit)
+    session = Session.from_case(case, Path(args.case).parent, backend=args.backend, time_limit=args.time_limit,
+                                 insert=args.insert)
     if args.stats:
         for o in session.outcomes:
             r = o.result

@@ -282,13 +282,18 @@ def build_problem(
     *,
     start_state: Mapping[str, StateValue] | None = None,
     forbidden_rejoin: Iterable[str] = (),
+    insert: str = "liberal",
 ) -> TraceProblem:
     """Ground one recording's trace problem (rule 7 move targets, candidate actions, initial state).
 
     ``start_state`` is the robot state the recording starts in before its trigger (by variable name;
     default: the domain's initial state at the start point): a branch starts where the program leaves the
     robot. ``forbidden_rejoin`` are locations the trace may still visit but not rejoin (a rejoin there would
-    be unsafe, docs/semantics.md "Program assembly")."""
+    be unsafe, docs/semantics.md "Program assembly"). ``insert`` (strict, default, liberal) restricts the candidates
+    to what the utterance names and needs (:mod:`tabula.synthesis.automation`)."""
+    from tabula.synthesis.automation import check_insert, restrict
+
+    level = check_insert(insert)
     penalties = penalties or Penalties()
     commands = hints.commands
     _check_hints(domain, commands)
@@ -299,7 +304,7 @@ def build_problem(
     effects = _trigger_effects(domain, hints.trigger)
     initial = _initial_state(domain, waypoints.start, start_state, effects)
     forbidden = set(forbidden_rejoin)
-    return TraceProblem(
+    return restrict(TraceProblem(
         domain=domain,
         world=world,
         penalties=penalties,
@@ -316,7 +321,7 @@ def build_problem(
         tail=waypoints.tail,
         speech=speech,
         loop_effects=effects,
-    )
+    ), level)
 
 
 def _check_hints(domain: Domain, commands: tuple[CommandHint, ...]) -> None:
