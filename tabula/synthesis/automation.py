@@ -69,19 +69,25 @@ class _Closure:
             for fact in g.post:
                 self.achievers.setdefault(fact, []).append(g)
 
-    def values(self, var: int, without: Grounded | None = None) -> set[object]:
-        """What ``var`` can hold: its initial value, the trigger's effect, and what chosen actions set it to."""
-        found = {self.problem.initial_state[var]}
-        found |= {v for i, v in self.problem.loop_effects if i == var}
-        for index in self.chosen:
-            g = self.problem.candidates[index]
-            if g is not without:
-                found |= {v for i, v in g.post if i == var}
-        return found
+    def start_values(self, var: int) -> set[object]:
+        """What ``var`` holds before any action: its initial value, and the trigger's effect (each round)."""
+        return {self.problem.initial_state[var], *(v for i, v in self.problem.loop_effects if i == var)}
+
+    def set_values(self, var: int) -> set[object]:
+        """What the chosen actions set ``var`` to."""
+        return {v for index in self.chosen for i, v in self.problem.candidates[index].post if i == var}
+
+    def values(self, var: int) -> set[object]:
+        """What ``var`` can hold: its start values and what chosen actions set it to."""
+        return self.start_values(var) | self.set_values(var)
 
     def failing(self, g: Grounded, var: int, want: object) -> set[object]:
-        """The values of ``var`` other than ``want`` that ``g`` may meet (an undefined one holds vacuously)."""
-        return {v for v in self.values(var, g) if v is not None and v != want}
+        """The values of ``var`` other than ``want`` that ``g`` may meet (an undefined one holds vacuously): the
+        start values, and those chosen actions set but ``g`` itself does not (meeting its own effect again only
+        matters for doing ``g`` again)."""
+        own = {v for i, v in g.post if i == var}
+        found = self.start_values(var) | (self.set_values(var) - own)
+        return {v for v in found if v is not None and v != want}
 
     def runs(self, a: Grounded, var: int, failing: set[object]) -> bool | None:
         """True when ``a`` can run where ``var`` fails; None when only another variable's value blocks it."""
@@ -129,9 +135,9 @@ class _Closure:
 
 def needed(problem: TraceProblem) -> frozenset[int]:
     """The strict candidates: moves, actions the utterance names, and (to a fixpoint) every achiever of a
-    precondition of a chosen action that can fail — some other chosen action, the initial state or the trigger
-    gives the variable another value — and that can run where it fails (``put(toy, _)`` does not empty a hand
-    that holds the groceries)."""
+    precondition of a chosen action that can fail — the initial state, the trigger or another chosen action gives
+    the variable a value other than the one wanted and the one the action sets itself — and that can run where it
+    fails (``put(toy, _)`` does not empty a hand that holds the groceries)."""
     closure = _Closure(problem)
     while closure.grow():
         pass
