@@ -4,6 +4,8 @@ Exit status 0 with the program, 1 when a recording has no admissible trace (the 
 printed), 2 for bad input. Feedback goes to stderr as ``tabula synthesize: warning: ...`` lines: holes
 filled by a guess among equally cheap candidates, objects the synthesis created, nondeterministic
 branches, and for an infeasible recording the smallest set of requirements that cannot hold together.
+``--insert strict|default|liberal`` says how much synthesis may insert that the utterance does not name
+(docs/language.md, "Adjustable automation"); with ``strict`` every inferred step is a warning too.
 """
 
 from __future__ import annotations

@@ -29,6 +29,8 @@ __all__ = [
     "Domain",
     "SPEECH",
     "NOTHING",
+    "merged_catalog",
+    "merged_actions",
 ]
 
 SPEECH = "content"
@@ -297,3 +299,20 @@ def _check_categories(domain: Domain) -> None:
 def _did_you_mean(word: str, choices: set[str]) -> str:
     close = difflib.get_close_matches(word, sorted(choices), n=1, cutoff=0.8)
     return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def merged_catalog(child: list, parent: list) -> list:
+    """A child domain's catalog merged into its parent's (docs/formats.md, "extends"): the child's entries
+    first, in its order, then the parent's entries the child does not name, in the parent's order. A child
+    entry replaces the parent's entry of the same name (its categories are the child's)."""
+    named = {e.get("name") for e in child if isinstance(e, dict)}
+    return [*child, *(e for e in parent if e["name"] not in named)]
+
+
+def merged_actions(child: list, parent: list) -> list:
+    """A child domain's actions merged into its parent's: a child action replaces the parent's action of that
+    name where it stands (domain order, the tie-breaking order, is kept); the child's other actions follow."""
+    given = {a.get("name"): a for a in child if isinstance(a, dict)}
+    kept = [given.get(a["name"], a) for a in parent]
+    parents = {a["name"] for a in parent}
+    return [*kept, *(a for a in child if not isinstance(a, dict) or a.get("name") not in parents)]

@@ -24,7 +24,7 @@ from pydantic import BaseModel, ValidationError
 from tabula.errors import CaseFormatError, DomainError, InputError, SketchError, WorldError
 from tabula.files import CASE_FILE_LIMIT, read_text
 from tabula.model.case import Case, MapRef, Penalties, PolylineSketch, Recording, RegionSketch, SketchPoint
-from tabula.model.domain import Domain
+from tabula.model.domain import Domain, merged_actions, merged_catalog
 from tabula.model.names import COORDINATE_LIMIT, JSON_DEPTH_LIMIT
 from tabula.model.world import Region, World, WorldObject
 
@@ -36,8 +36,6 @@ __all__ = [
     "load_case",
     "parse_case",
     "parse_domain",
-    "merged_actions",
-    "merged_catalog",
     "read_json",
 ]
 
@@ -214,23 +212,6 @@ def _check_chain(key: str, chain: tuple[str, ...], name: str) -> None:
         raise DomainError("domain.extends", name, "extends forms a cycle (a domain cannot extend itself)")
     if len(chain) >= EXTENDS_LIMIT:
         raise DomainError("domain.extends", name, f"more than {EXTENDS_LIMIT} domains extend one another")
-
-
-def merged_catalog(child: list, parent: list) -> list:
-    """A child domain's catalog merged into its parent's (docs/formats.md, "extends"): the child's entries
-    first, in its order, then the parent's entries the child does not name, in the parent's order. A child
-    entry replaces the parent's entry of the same name (its categories are the child's)."""
-    named = {e.get("name") for e in child if isinstance(e, dict)}
-    return [*child, *(e for e in parent if e["name"] not in named)]
-
-
-def merged_actions(child: list, parent: list) -> list:
-    """A child domain's actions merged into its parent's: a child action replaces the parent's action of that
-    name where it stands (domain order, the tie-breaking order, is kept); the child's other actions follow."""
-    given = {a.get("name"): a for a in child if isinstance(a, dict)}
-    kept = [given.get(a["name"], a) for a in parent]
-    parents = {a["name"] for a in parent}
-    return [*kept, *(a for a in child if not isinstance(a, dict) or a.get("name") not in parents)]
 
 
 def _domain_from_data(data: Any, source: str, base_dir: Path | None, chain: tuple[str, ...]) -> Domain:
