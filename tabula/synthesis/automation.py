@@ -60,33 +60,39 @@ class _Closure:
 
     def __init__(self, problem: TraceProblem) -> None:
         self.problem = problem
-        self.chosen: set[int] = {g.index for g in problem.moves}
-        for matches in (*problem.hint_matches, *problem.detached_matches):
-            self.chosen |= matches
+        self.chosen: set[int] = set()
         self.waiting: set[int] = set()  # achievers blocked on another variable: their preconditions are goals
         self.achievers: dict[Fact, list[Grounded]] = {}
         for g in problem.candidates:
             for fact in g.post:
                 self.achievers.setdefault(fact, []).append(g)
+        self.start: dict[int, set[object]] = {i: {v} for i, v in enumerate(problem.initial_state)}
+        for i, v in problem.loop_effects:  # the trigger's effects, at the top of every round
+            self.start[i].add(v)
+        self.set: dict[int, set[object]] = {i: set() for i in self.start}  # what chosen actions set
+        core = {g.index for g in problem.moves}
+        for matches in (*problem.hint_matches, *problem.detached_matches):
+            core |= matches
+        for index in sorted(core):
+            self.choose(problem.candidates[index])
 
-    def start_values(self, var: int) -> set[object]:
-        """What ``var`` holds before any action: its initial value, and the trigger's effect (each round)."""
-        return {self.problem.initial_state[var], *(v for i, v in self.problem.loop_effects if i == var)}
+    def choose(self, g: Grounded) -> None:
+        self.chosen.add(g.index)
+        self.waiting.discard(g.index)
+        for i, v in g.post:
+            self.set[i].add(v)
 
-    def set_values(self, var: int) -> set[object]:
-        """What the chosen actions set ``var`` to."""
-        return {v for index in self.chosen for i, v in self.problem.candidates[index].post if i == var}
-
-    def values(self, var: int) -> set[object]:
-        """What ``var`` can hold: its start values and what chosen actions set it to."""
-        return self.start_values(var) | self.set_values(var)
+    def holds_somewhere(self, var: int, want: object) -> bool:
+        """Whether ``var`` can hold ``want`` (or be undefined, which meets any precondition)."""
+        values = self.start[var] | self.set[var]
+        return want in values or None in values
 
     def failing(self, g: Grounded, var: int, want: object) -> set[object]:
         """The values of ``var`` other than ``want`` that ``g`` may meet (an undefined one holds vacuously): the
         start values, and those chosen actions set but ``g`` itself does not (meeting its own effect again only
         matters for doing ``g`` again)."""
         own = {v for i, v in g.post if i == var}
-        found = self.start_values(var) | (self.set_values(var) - own)
+        found = self.start[var] | (self.set[var] - own)
         return {v for v in found if v is not None and v != want}
 
     def runs(self, a: Grounded, var: int, failing: set[object]) -> bool | None:
@@ -96,7 +102,7 @@ class _Closure:
             if j == var:
                 if w not in failing:
                     return False
-            elif w not in self.values(j) and None not in self.values(j):
+            elif not self.holds_somewhere(j, w):
                 blocked = True
         return None if blocked else True
 
@@ -111,9 +117,8 @@ class _Closure:
                     changed |= self._add(self.achievers.get((var, want), ()), var, failing)
         for index in sorted(self.waiting):
             g = self.problem.candidates[index]
-            if all(w in self.values(j) or None in self.values(j) for j, w in g.pre):
-                self.waiting.discard(index)
-                self.chosen.add(index)
+            if all(self.holds_somewhere(j, w) for j, w in g.pre):
+                self.choose(g)
                 changed = True
         return changed
 
@@ -124,8 +129,7 @@ class _Closure:
                 continue
             verdict = self.runs(a, var, failing)
             if verdict:
-                self.chosen.add(a.index)
-                self.waiting.discard(a.index)
+                self.choose(a)
                 changed = True
             elif verdict is None and a.index not in self.waiting:
                 self.waiting.add(a.index)
