@@ -528,6 +528,7 @@ def test_feedback_of_the_examples_is_not_cut():
 
 def test_a_conflict_search_out_of_budget_is_reported_not_minimal(tmp_path):
     import tabula.feedback as fb
+    import tabula.feedback.base as fb_base
     from test_feedback import PARK_DOMAIN_ACTION, park_hints
     from tabula.session import Session
 
@@ -540,7 +541,7 @@ def test_a_conflict_search_out_of_budget_is_reported_not_minimal(tmp_path):
             "recordings": [{"utterance": "park in the garage", "sketch": ["home base", "garage", "kitchen"]}]}
     (tmp_path / "park.json").write_text(json.dumps(case))
     failed = Session.from_case(load_case(tmp_path / "park.json"), hints=park_hints).failed
-    first = fb._solve(failed.problem, 10.0).stats.nodes  # enough for the first re-solve only
+    first = fb_base._solve(failed.problem, 10.0).stats.nodes  # enough for the first re-solve only
     budget = fb.SearchBudget(first)
     [warning] = fb.conflict(failed, budget=budget)
     assert budget.skipped >= 1 and "not proven minimal" in warning.message
