@@ -16,15 +16,20 @@ from typing import Sequence
 from tabula import __version__
 from tabula.errors import TabulaError
 
-COMMANDS = ("validate", "parse", "synthesize", "bench", "export-encoding", "verify", "simulate", "render")
-"""Subcommands, in the order ``tabula --help`` lists them; each is a module of tabula.commands."""
+COMMANDS = ("validate", "parse", "synthesize", "bench", "export-encoding", "verify", "simulate", "render", "serve")
+"""Subcommands, in the order ``tabula --help`` lists them; each is a module of tabula.commands, but for
+those in :data:`ELSEWHERE`."""
+
+ELSEWHERE = {"serve": "tabula.studio.command"}
+"""Subcommands whose module lives beside what it starts (the studio sits above tabula.commands)."""
 
 
 def _command_module(name: str):
+    module = ELSEWHERE.get(name, f"tabula.commands.{name.replace('-', '_')}")
     try:
-        return importlib.import_module(f"tabula.commands.{name.replace('-', '_')}")
+        return importlib.import_module(module)
     except ModuleNotFoundError as exc:
-        if exc.name == f"tabula.commands.{name.replace('-', '_')}":
+        if exc.name == module:
             return None
         raise
 
@@ -54,7 +59,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args._run(args) or 0)
     except TabulaError as exc:
-        print(f"tabula {args.command}: error: {exc}", file=sys.stderr)
+        from tabula.model.names import shown  # a name in the message cannot break the line
+
+        print(f"tabula {args.command}: error: {shown(str(exc))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"tabula {args.command}: interrupted", file=sys.stderr)

@@ -19,10 +19,11 @@ from reference_hints import command
 
 from tabula.errors import BackendError
 from tabula.model import (
-    ActionSchema, ActionType, Clause, CommandHint, Hints, Hole, Parameter, ParamRef, Penalties, Region, Speech,
+    ActionCall, ActionSchema, ActionType, Clause, CommandHint, Hints, Hole, Parameter, ParamRef, Penalties, Region, Speech,
     World, WorldObject,
 )
 from tabula.model.load import load_domain
+from tabula.model.robot import UNKNOWN
 from tabula.sketch import waypoints_from_regions
 from tabula.synthesis import Status, build_problem, evaluate, get_backend
 from tabula.synthesis.backends.astar import AStarBackend
@@ -337,8 +338,16 @@ def small_domain():
 SMALL_HOME = small_domain()
 
 
+TRIGGERS = (
+    None, ActionCall(action="when_approach"), ActionCall(action="when_take"),
+    ActionCall(action="when_receive", args=("groceries",)), ActionCall(action="when_receive", args=("toy",)),
+    ActionCall(action="when_receive", args=(Hole(category="grabbable"),)), ActionCall(action="say", args=(Speech(text="yes"),)),
+)
+CARRIED = ("", "", "toy", "groceries", UNKNOWN)
+
+
 @st.composite
-def small_problems(draw, max_waypoints: int = 3, max_hints: int = 1):
+def small_problems(draw, max_waypoints: int = 3, max_hints: int = 1, events: bool = False):
     rooms = draw(st.lists(st.sampled_from(ROOMS), min_size=2, max_size=3, unique=True))
     placed = draw(st.lists(st.sampled_from(OBJECTS), max_size=2, unique=True))
     where = {o: draw(st.sampled_from(rooms)) for o in placed}
@@ -358,8 +367,28 @@ def small_problems(draw, max_waypoints: int = 3, max_hints: int = 1):
     else:
         pen = Penalties()
     rejoin = tuple(draw(st.lists(st.sampled_from(rooms), max_size=1)))
-    return build_problem(SMALL_HOME, World(regions=tuple(regions)), waypoints_from_regions(sketch),
-                         hints(*chosen, detached=tuple(detached)), pen, rejoin=rejoin)
+    h = hints(*chosen, detached=tuple(detached))
+    if not events:
+        return build_problem(SMALL_HOME, World(regions=tuple(regions)), waypoints_from_regions(sketch), h, pen,
+                             rejoin=rejoin)
+    return _with_events(draw, World(regions=tuple(regions)), sketch, h, pen, rejoin)
+
+
+def _with_events(draw, world, sketch, h, pen, rejoin):
+    """Main's semantics on top: a trigger with effects (in the start state and at the top of every lasso
+    round), a branch's start state, a forbidden rejoin, and the insert knob."""
+    trigger = draw(st.sampled_from(TRIGGERS))
+    if trigger is not None:
+        h = Hints(clauses=(Clause(text="event", kind="event", trigger=trigger), *h.clauses))
+    start_state = None
+    carried = draw(st.sampled_from(CARRIED))
+    if carried:
+        start_state = {v.name: v.initial for v in SMALL_HOME.state}
+        start_state.update(currLocation=sketch[0], carryingItem=carried)
+    forbidden = rejoin if rejoin and draw(st.booleans()) else ()
+    insert = draw(st.sampled_from(("liberal", "default", "strict")))
+    return build_problem(SMALL_HOME, world, waypoints_from_regions(sketch), h, pen, rejoin=rejoin,
+                         start_state=start_state, forbidden_rejoin=forbidden, insert=insert)
 
 
 def _check_generated(p):
@@ -378,5 +407,21 @@ def test_backends_agree_on_generated_problems(p):
 @settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(small_problems(max_waypoints=4, max_hints=2))
 def test_backends_agree_on_more_generated_problems(p):
+    assume(len(p.move_targets) <= 8)
+    _check_generated(p)
+
+
+@settings(max_examples=100, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(max_hints=2, events=True))
+def test_backends_agree_on_generated_problems_with_triggers_and_branches(p):
+    """Trigger effects in the start state and at every lasso round (whole rounds safe), start states of
+    branches (unknown values included), forbidden rejoins and the insert knob: every backend agrees."""
+    _check_generated(p)
+
+
+@pytest.mark.slow
+@settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(max_waypoints=4, max_hints=2, events=True))
+def test_backends_agree_on_more_generated_problems_with_triggers(p):
     assume(len(p.move_targets) <= 8)
     _check_generated(p)

@@ -143,7 +143,8 @@ def test_hospital_offer_to_escort_escort_on_yes_and_return():
     _, program = program_of("hospital")
     offer, escort = program.recordings
     assert visits(program, 0) == [("person", (
-        act("tell", "directions to the visitor center"), act("say", "=would you like me to escort you there")))]
+        act("tell", "person", "directions to the visitor center"),
+        act("say", "=would you like me to escort you there")))], "the hospital's tell names the person told"
     (person,) = offer.visits
     assert escort.source == person and escort.trigger == hear("yes")
     assert visits(program, 1) == [("visitor center", ())]
@@ -168,9 +169,9 @@ EXPECTED_TEXT = {
     "groceries": """\
 main program (recording 0: "When I arrive, bring in the groceries.")
   on approach: go to groceries
-  1. at groceries: grab(groceries)
+  1. at groceries: grab(groceries) (inferred)
   2. at cabinets: put(groceries, cabinets)
-  then repeat from groceries
+  then, on approach: repeat from groceries
 """,
     "spill": """\
 main program (recording 0: "")
@@ -192,7 +193,7 @@ branch 2 from beverages_section (recording 2: "When I say \\"go home\\"")
     "tidy": """\
 main program (recording 0: "Put the toys in the chest.")
   then: go to bedroom
-  1. at bedroom: grab(toy)
+  1. at bedroom: grab(toy) (created)
   2. at kitchen: (nothing)
   3. at hallway: (nothing)
   4. at chest: put(toy, chest)

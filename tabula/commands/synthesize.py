@@ -6,6 +6,8 @@ filled by a guess among equally cheap candidates, objects the synthesis created,
 branches, and for an infeasible recording the smallest set of requirements that cannot hold together.
 Each recording has a time limit (10 s unless ``--time-limit`` says otherwise); a recording that
 reaches it keeps the best trace found, and one line on stderr says the program is not proven optimal.
+``--insert strict|default|liberal`` says how much synthesis may insert that the utterance does not name
+(docs/language.md, "Adjustable automation"); with ``strict`` every inferred step is a warning too.
 """
 
 from __future__ import annotations
@@ -31,8 +33,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=int, default=1,
                         help="CP-SAT search workers (default 1: deterministic search; more may be faster)")
     parser.add_argument("--stats", action="store_true", help="print cost and solver statistics to stderr")
+    parser.add_argument("--insert", choices=("strict", "default", "liberal"), default="default",
+                        help="how much synthesis may insert that the utterance does not name: strict (only what a "
+                             "said step needs; every inferred step is reported), default, or liberal (anything, as "
+                             "the original system)")
     parser.add_argument("--no-feedback", action="store_true",
-                        help="skip the feedback warnings (guessed holes, created objects, nondeterminism, conflicts)")
+                        help="skip the feedback warnings (guessed holes, created objects, nondeterminism, conflicts, "
+                             "sketch tails)")
 
 
 def render(program, fmt: str) -> str:
@@ -62,20 +69,20 @@ def backend_of(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
+    from tabula.feedback import synthesis_warnings
+    from tabula.files import check_output
     from tabula.model.load import load_case
     from tabula.session import Session
 
+    check_output(args.output)  # before the work, not after it
     backend = backend_of(args)
     case = load_case(args.case)
-    session = Session.from_case(case, Path(args.case).parent, backend=backend, time_limit=args.time_limit)
+    session = Session.from_case(case, Path(args.case).parent, backend=backend, time_limit=args.time_limit,
+                                insert=args.insert)
     if args.stats:
         _print_stats(session)
     _unproven(session, args.time_limit)
-    from tabula.feedback import feedback, sketch_tails
-
-    _warn(sketch_tails(session))
-    if not args.no_feedback:
-        _warn(feedback(session))
+    _warn(synthesis_warnings(session, with_feedback=not args.no_feedback))
     failed = session.failed
     if failed is not None:
         if failed.result.status.value == "timeout":

@@ -8,13 +8,15 @@ order that breaks ties between equally cheap traces.
 
 from __future__ import annotations
 
+import difflib
 from enum import Enum
 from functools import cached_property
 from typing import Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, model_validator
 
 from tabula.errors import DomainError
+from tabula.model.names import ACTION_LIMIT, CATALOG_LIMIT, EntityValue, Name, Text
 
 __all__ = [
     "ActionType",
@@ -27,6 +29,8 @@ __all__ = [
     "Domain",
     "SPEECH",
     "NOTHING",
+    "merged_catalog",
+    "merged_actions",
 ]
 
 SPEECH = "content"
@@ -63,18 +67,18 @@ class ActionType(str, Enum):
 class ParamRef(Frozen):
     """A condition value that refers to an argument of the action: ``{"param": "item"}``."""
 
-    param: str
+    param: Name
 
 
-Value = Union[bool, str, ParamRef]
+Value = Union[StrictBool, EntityValue, ParamRef]
 """A condition value: a boolean, an entity name (``""`` for nothing), or a parameter reference."""
 
 
 class Parameter(Frozen):
     """One formal argument of an action, typed by an entity category."""
 
-    name: str = Field(min_length=1)
-    category: str = Field(min_length=1)
+    name: Name
+    category: Name
 
     @property
     def is_speech(self) -> bool:
@@ -85,14 +89,14 @@ class Parameter(Frozen):
 class ActionSchema(Frozen):
     """An action of the domain (ungrounded)."""
 
-    name: str = Field(min_length=1)
-    types: tuple[ActionType, ...] = Field(min_length=1)
-    params: tuple[Parameter, ...] = ()
-    preconditions: dict[str, Value] = {}
-    postconditions: dict[str, Value] = {}
-    synsets: tuple[str, ...] = ()
-    lemmas: tuple[str, ...] = ()
-    doc: str = ""
+    name: Name
+    types: tuple[ActionType, ...] = Field(min_length=1, max_length=3)
+    params: tuple[Parameter, ...] = Field(default=(), max_length=20)
+    preconditions: dict[Name, Value] = {}
+    postconditions: dict[Name, Value] = {}
+    synsets: tuple[Name, ...] = ()
+    lemmas: tuple[Name, ...] = ()
+    doc: Text = ""
 
     @model_validator(mode="after")
     def _check_refs(self) -> "ActionSchema":
@@ -130,9 +134,9 @@ class ActionSchema(Frozen):
 class StateVariable(Frozen):
     """A robot-state variable. ``initial=None``: undefined at start, so preconditions on it hold vacuously."""
 
-    name: str = Field(min_length=1)
+    name: Name
     type: Literal["bool", "entity"]
-    initial: bool | str | None = None
+    initial: StrictBool | EntityValue | None = None
 
     @model_validator(mode="after")
     def _check_initial(self) -> "StateVariable":
@@ -148,8 +152,8 @@ class StateVariable(Frozen):
 class Entity(Frozen):
     """A catalog entry: a name and the categories it belongs to."""
 
-    name: str = Field(min_length=1)
-    categories: tuple[str, ...] = Field(min_length=1)
+    name: Name
+    categories: tuple[Name, ...] = Field(min_length=1, max_length=100)
 
 
 class Domain(Frozen):
@@ -161,15 +165,15 @@ class Domain(Frozen):
     location and the item it carries (the semantics of visits and locality refer to them).
     """
 
-    name: str = Field(min_length=1)
-    description: str = ""
-    move_action: str = "moveTo"
-    location_variable: str = "currLocation"
-    carry_variable: str = "carryingItem"
-    abstract_categories: tuple[str, ...] = (SPEECH, "narrative")
-    state: tuple[StateVariable, ...]
-    actions: tuple[ActionSchema, ...]
-    catalog: tuple[Entity, ...] = ()
+    name: Name
+    description: Text = ""
+    move_action: Name = "moveTo"
+    location_variable: Name = "currLocation"
+    carry_variable: Name = "carryingItem"
+    abstract_categories: tuple[Name, ...] = (SPEECH, "narrative")
+    state: tuple[StateVariable, ...] = Field(max_length=ACTION_LIMIT)
+    actions: tuple[ActionSchema, ...] = Field(max_length=ACTION_LIMIT)
+    catalog: tuple[Entity, ...] = Field(default=(), max_length=CATALOG_LIMIT)
 
     @model_validator(mode="after")
     def _check(self) -> "Domain":
@@ -191,6 +195,7 @@ class Domain(Frozen):
             raise DomainError("move_action", self.move_action, "not among the actions")
         if len(move.params) != 1:
             raise DomainError("move_action", self.move_action, "the move action must take exactly one parameter")
+        _check_categories(self)
         return self
 
     @cached_property
@@ -234,6 +239,21 @@ class Domain(Frozen):
     def is_abstract(self, category: str) -> bool:
         return category in self.abstract_categories
 
+    @cached_property
+    def physical_categories(self) -> tuple[str, ...]:
+        """Categories a world object may be given: those of the catalog and of parameters, less abstract ones."""
+        used = {c for e in self.catalog for c in e.categories} | {p.category for a in self.actions for p in a.params}
+        return tuple(sorted(c for c in used if c != SPEECH and not self.is_abstract(c)))
+
+    def category_problem(self, category: str) -> str | None:
+        """Why a world object cannot have ``category`` (unknown, with a did-you-mean, or abstract), or None."""
+        if category == SPEECH or self.is_abstract(category):
+            return "an abstract category (something said or told) cannot be given to a place of the world"
+        if category in self.physical_categories:
+            return None
+        known = set(self.physical_categories)
+        return f"unknown category; known: {', '.join(self.physical_categories)}{_did_you_mean(category, known)}"
+
     def initial_state(self) -> dict[str, bool | str]:
         """The defined part of the initial robot state."""
         return {v.name: v.initial for v in self.state if v.initial is not None}
@@ -257,3 +277,42 @@ def _check_value_type(action: ActionSchema, kind: str, var: StateVariable, value
     if var.type == "entity" and not isinstance(value, str):
         raise DomainError(f"actions[{action.name}].{kind}.{var.name}", value, "must be an entity name")
 
+
+
+def _check_categories(domain: Domain) -> None:
+    """A category used on one side only (by a parameter but no catalog entity, or the other way round) must
+    not be a near-miss of one used on the other side: ``grabable`` beside ``grabbable`` is a misspelling."""
+    held = {c for e in domain.catalog for c in e.categories} | {SPEECH, *domain.abstract_categories}
+    taken = {p.category for a in domain.actions for p in a.params}
+    for action in domain.actions:
+        for p in action.params:
+            if p.category not in held and _did_you_mean(p.category, held):
+                raise DomainError(f"actions[{action.name}].params[{p.name}].category", p.category,
+                                  f"unknown category: no catalog entity has it{_did_you_mean(p.category, held)}")
+    for entity in domain.catalog:
+        for c in entity.categories:
+            if c not in taken and _did_you_mean(c, taken):
+                raise DomainError(f"catalog[{entity.name}].categories", c,
+                                  f"unknown category: no action takes it{_did_you_mean(c, taken)}")
+
+
+def _did_you_mean(word: str, choices: set[str]) -> str:
+    close = difflib.get_close_matches(word, sorted(choices), n=1, cutoff=0.8)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def merged_catalog(child: list, parent: list) -> list:
+    """A child domain's catalog merged into its parent's (docs/formats.md, "extends"): the child's entries
+    first, in its order, then the parent's entries the child does not name, in the parent's order. A child
+    entry replaces the parent's entry of the same name (its categories are the child's)."""
+    named = {e.get("name") for e in child if isinstance(e, dict)}
+    return [*child, *(e for e in parent if e["name"] not in named)]
+
+
+def merged_actions(child: list, parent: list) -> list:
+    """A child domain's actions merged into its parent's: a child action replaces the parent's action of that
+    name where it stands (domain order, the tie-breaking order, is kept); the child's other actions follow."""
+    given = {a.get("name"): a for a in child if isinstance(a, dict)}
+    kept = [given.get(a["name"], a) for a in parent]
+    parents = {a["name"] for a in parent}
+    return [*kept, *(a for a in child if not isinstance(a, dict) or a.get("name") not in parents)]

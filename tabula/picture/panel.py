@@ -1,7 +1,8 @@
 """The panel under the map that reads the program out, recording by recording.
 
 For each recording: what was said, the sketch's regions, the event its part waits for, its numbered
-steps (the same numbers as on the map) and how it ends ("then repeat from step 1", "then stop").
+steps (the same numbers as on the map; a step not said is marked "(inferred)" or "(created)") and how it ends
+("then repeat from step 1", "then stop").
 """
 
 from __future__ import annotations
@@ -12,14 +13,16 @@ from tabula.model.world import World
 from tabula.picture.layout import AVOID_COLOUR, INK, MARGIN, MUTED, RECORDING_COLOURS, ROW, WHITE
 from tabula.picture.results import CaseResults
 from tabula.picture.scene import Circle, Colour, Poly, Scene, Text
-from tabula.picture.steps import Step, actions_text, event_phrase, steps
+from tabula.picture.steps import Step, event_phrase, marked_actions_text, steps
 from tabula.picture.text import wrap
+from tabula.program.render import marked
 
 __all__ = ["panel"]
 
 INDENT = MARGIN + 34
 LEGEND = ("Sketches start at a dot and follow the arrows. Numbered circles are the program's steps, "
-          "at the region where the robot does them.")
+          "at the region where the robot does them. Steps nobody said are marked (inferred), those that add "
+          "something to the world (created).")
 
 
 class _Rows:
@@ -64,23 +67,30 @@ class _Reader:
             return f"Recording {i + 1}"
         if part.kind == "main":
             return f"Recording {i + 1}: the main program"
+        if part.scope == "main":
+            return f"Recording {i + 1}: a branch heard at every step of the main program"
         return f"Recording {i + 1}: a branch at {self.at(part.source)}"
 
     def opening(self, part: RecordingPart) -> str:
         event = event_phrase(part.trigger)
         if part.kind == "main":
             return f"waits until {event}, then:" if event else "starts right away:"
+        if event and part.scope == "main":
+            return f"whenever {event}, at any step of the main program:"
         if event:
             return f"when {event} at {self.at(part.source)}:"
         return f"no event: may be taken at any time at {self.at(part.source)} (nondeterministic)"
 
     def ending(self, part: RecordingPart) -> str:
         if part.loop_to:
-            return f"then repeat from {self.at(part.loop_to)}"
+            again = event_phrase(part.trigger) if part.trigger is not None else None
+            return f"then, when {again} again, repeat from {self.at(part.loop_to)}" if again else \
+                f"then repeat from {self.at(part.loop_to)}"
         if part.rejoins or part.returns_to:
             return f"then continue at {self.at(part.rejoins or part.returns_to)}"  # type: ignore[arg-type]
         transitions = self.program.transitions if self.program is not None else ()
-        if part.visits and any(t.source == part.visits[-1] for t in transitions):
+        stops = set(part.stops)
+        if part.visits and any(t.source == part.visits[-1] and t.target not in stops for t in transitions):
             return "then wait for a branch below"
         return "then stop"
 
@@ -94,7 +104,8 @@ def _part(rows: _Rows, reader: _Reader, part: RecordingPart, world: World) -> No
         where = step.location
         if where in world and world.region_of(where) != where:
             where = f"{where} (in {world.region_of(where)})"
-        rows.row(f"at {where}: {actions_text(step) or 'nothing to do (passes through)'}", x=INDENT + 30)
+        doing = marked_actions_text(step) or "nothing to do (passes through)"
+        rows.row(f"at {marked(where, step.move_mark)}: {doing}", x=INDENT + 30)
     rows.row(reader.ending(part), bold=True)
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from tabula.model import GroundAction, Hole, ParamRef, Speech, Trace
+from tabula.model.world import entity_categories
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Cost
 
@@ -80,6 +81,19 @@ def _check_candidates(problem: TraceProblem, trace: Trace, report: Report) -> bo
                 report.violations.append(f"action {i + 1}: {action} is not a candidate: {arg} is not a "
                                          f"{param.category} (parameter {param.name!r})")
                 return False
+    return _check_allowed(problem, trace, report)
+
+
+def _check_allowed(problem: TraceProblem, trace: Trace, report: Report) -> bool:
+    """Every non-move action is one the problem keeps: the insert level (and spoken constraints) restrict a
+    recording's candidates (tabula.synthesis.automation); moves are checked by rule 7 below."""
+    allowed = {g.action for g in problem.non_moves}
+    move = problem.domain.move_action
+    for i, action in enumerate(trace.actions):
+        if action.action != move and action not in allowed:
+            report.violations.append(f"action {i + 1}: {action} is not a candidate: the recording's candidates "
+                                     f"(at this insert level) leave it out")
+            return False
     return True
 
 
@@ -88,7 +102,7 @@ def _of_category(problem: TraceProblem, action: str, position: int, category: st
         return isinstance(arg, Speech)
     if isinstance(arg, Speech):
         return False
-    if category in problem.domain.categories_of(arg):
+    if category in entity_categories(problem.domain, problem.world, arg):
         return True
     return any(alt.action == action and position < len(alt.args) and alt.args[position] == arg
                for hint in problem.hints for alt in hint.alternatives)
@@ -160,13 +174,18 @@ def _resolve(value, binding: dict):
 def _check_conditions_and_cost(problem: TraceProblem, visits: list[_Visit], report: Report) -> None:
     """Rules 4 and 5, and the cost of first visits."""
     domain = problem.domain
-    state = {v.name: v.initial for v in domain.state}
-    state[domain.location_variable] = problem.start
+    state = {v.name: value for v, value in zip(domain.state, problem.initial_state)}  # after the trigger
+    effects = {domain.state[i].name: value for i, value in problem.loop_effects}
+    cycle_start = next((v.location for v in visits if not v.first and not v.existing), None)
     pen = problem.penalties
     n_actions = n_empty = 0
     creations: dict[tuple[str, str], bool] = {}
     previous = problem.start
+    closing: dict | None = None
     for v in visits:
+        if not v.first and v.location == cycle_start:
+            state.update(effects)  # each round of the lasso waits for the trigger again
+            closing = dict(state) if closing is None else closing
         for action in [v.move, *v.actions]:
             schema = domain.actions_by_name[action.action]  # a candidate: checked first
             binding = {p.name: a for p, a in zip(schema.params, action.args)}
@@ -193,6 +212,8 @@ def _check_conditions_and_cost(problem: TraceProblem, visits: list[_Visit], repo
             if target not in problem.world and target not in problem.waypoints and target != problem.start:
                 creations.setdefault((target, previous), False)
         previous = v.location
+    if closing is not None:
+        _check_round(problem, [v for v in visits if v.first], cycle_start, closing, report)
     created = tuple(creations)
     report.created = created
     report.cost = Cost(
@@ -203,6 +224,25 @@ def _check_conditions_and_cost(problem: TraceProblem, visits: list[_Visit], repo
     )
 
 
+def _check_round(problem: TraceProblem, firsts: list[_Visit], start: str, state: dict, report: Report) -> None:
+    """Rule 4 for the loop the program repeats forever: one whole round of the cycle from the closing move (the
+    trace may end before it does; every later round starts in the same state)."""
+    domain = problem.domain
+    cycle = firsts[next(i for i, v in enumerate(firsts) if v.location == start):]
+    for v in cycle:
+        for action in [v.move, *v.actions]:
+            schema = domain.actions_by_name[action.action]
+            binding = {p.name: a for p, a in zip(schema.params, action.args)}
+            for var, want in schema.preconditions.items():
+                have = state.get(var)
+                if have is not None and have != _resolve(want, binding):
+                    report.violations.append(f"rule 4: the loop cannot repeat: in a later round, before {action}, "
+                                             f"{var} is {have!r}, not {_resolve(want, binding)!r}")
+                    return
+            for var, value in schema.postconditions.items():
+                state[var] = _resolve(value, binding)
+
+
 def _hint_matches(problem: TraceProblem, action: GroundAction, hint) -> bool:
     for alt in hint.alternatives:
         if alt.action != action.action or len(alt.args) != len(action.args):
@@ -210,7 +250,7 @@ def _hint_matches(problem: TraceProblem, action: GroundAction, hint) -> bool:
         ok = True
         for have, want in zip(action.args, alt.args):
             if isinstance(want, Hole):
-                ok = isinstance(have, str) and want.category in problem.domain.categories_of(have)
+                ok = isinstance(have, str) and want.category in entity_categories(problem.domain, problem.world, have)
             else:
                 ok = have == want
             if not ok:

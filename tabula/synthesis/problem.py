@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 from itertools import product
-from typing import Iterable
+from typing import Iterable, Mapping
 
 from tabula.model import (
     ActionCall,
@@ -26,12 +26,14 @@ from tabula.model import (
     Speech,
     World,
 )
+from tabula.model.world import entities_of_category, entity_categories
+from tabula.model.robot import UNKNOWN, StateValue
 from tabula.sketch import Waypoints
 
 __all__ = ["Grounded", "TraceProblem", "build_problem", "entity_key", "action_key"]
 
-StateValue = bool | str | None
 State = tuple[StateValue, ...]
+"""Robot-state values in the domain's variable order (None: undefined; ``UNKNOWN``: meets no precondition)."""
 
 
 def entity_key(domain: Domain, name: str) -> tuple:
@@ -74,6 +76,10 @@ class TraceProblem:
 
     ``rejoin`` lists locations of states that earlier recordings' programs already have: an
     attached recording may end by moving to one of them (the existing program goes on from there).
+    ``initial_state`` is the state the recording starts in, after its trigger's effects; ``loop_effects``
+    are those effects again, as ``(variable index, value)``: a lasso waits for the trigger at the top of
+    every round, so the move that closes it, and each later move into the cycle's first visit, starts in
+    the state after them (docs/semantics.md, "Revisits and lassos").
     """
 
     domain: Domain
@@ -91,6 +97,7 @@ class TraceProblem:
     loop_drawn: bool = False
     tail: tuple[str, ...] = ()
     speech: tuple[str, ...] = field(default=())
+    loop_effects: tuple[tuple[int, StateValue], ...] = ()
 
     # ------------------------------------------------------------ lookups
 
@@ -159,7 +166,7 @@ class TraceProblem:
             return False
         for value, wanted in zip(action.args, call.args):
             if isinstance(wanted, Hole):
-                if isinstance(value, Speech) or wanted.category not in self.domain.categories_of(value):
+                if isinstance(value, Speech) or wanted.category not in entity_categories(self.domain, self.world, value):
                     return False
             elif value != wanted:
                 return False
@@ -175,6 +182,15 @@ class TraceProblem:
             return state
         new = list(state)
         for i, v in g.post:
+            new[i] = v
+        return tuple(new)
+
+    def rewait(self, state: State) -> State:
+        """The state a round of the lasso starts in: ``state`` after the trigger's effects (``loop_effects``)."""
+        if not self.loop_effects:
+            return state
+        new = list(state)
+        for i, v in self.loop_effects:
             new[i] = v
         return tuple(new)
 
@@ -263,8 +279,21 @@ def build_problem(
     hints: Hints,
     penalties: Penalties | None = None,
     rejoin: Iterable[str] = (),
+    *,
+    start_state: Mapping[str, StateValue] | None = None,
+    forbidden_rejoin: Iterable[str] = (),
+    insert: str = "liberal",
 ) -> TraceProblem:
-    """Ground one recording's trace problem (rule 7 move targets, candidate actions, initial state)."""
+    """Ground one recording's trace problem (rule 7 move targets, candidate actions, initial state).
+
+    ``start_state`` is the robot state the recording starts in before its trigger (by variable name;
+    default: the domain's initial state at the start point): a branch starts where the program leaves the
+    robot. ``forbidden_rejoin`` are locations the trace may still visit but not rejoin (a rejoin there would
+    be unsafe, docs/semantics.md "Program assembly"). ``insert`` (strict, default, liberal) restricts the candidates
+    to what the utterance names and needs (:mod:`tabula.synthesis.automation`)."""
+    from tabula.synthesis.automation import check_insert, restrict
+
+    level = check_insert(insert)
     penalties = penalties or Penalties()
     commands = hints.commands
     _check_hints(domain, commands)
@@ -272,8 +301,10 @@ def build_problem(
     speech = _speech_texts(commands)
     targets = _move_targets(domain, world, waypoints, commands, detached, tuple(rejoin))
     grounded = _ground_actions(domain, world, commands, speech, targets)
-    initial = _initial_state(domain, waypoints.start)
-    return TraceProblem(
+    effects = _trigger_effects(domain, hints.trigger)
+    initial = _initial_state(domain, waypoints.start, start_state, effects)
+    forbidden = set(forbidden_rejoin)
+    return restrict(TraceProblem(
         domain=domain,
         world=world,
         penalties=penalties,
@@ -284,12 +315,13 @@ def build_problem(
         move_targets=targets,
         candidates=grounded,
         initial_state=initial,
-        rejoin=tuple(dict.fromkeys(rejoin)),
+        rejoin=tuple(r for r in dict.fromkeys(rejoin) if r not in forbidden),
         trigger=hints.trigger,
         loop_drawn=waypoints.loop is not None,
         tail=waypoints.tail,
         speech=speech,
-    )
+        loop_effects=effects,
+    ), level)
 
 
 def _check_hints(domain: Domain, commands: tuple[CommandHint, ...]) -> None:
@@ -343,7 +375,7 @@ def _move_targets(
     found.extend(detached)
     for category in _hole_categories(commands):
         if not domain.is_abstract(category):
-            found.extend(domain.entities_of(category))
+            found.extend(entities_of_category(domain, world, category))
     found.extend(rejoin)
     unique = [t for t in dict.fromkeys(found) if not _is_abstract_entity(domain, t)]
     return tuple(sorted(unique, key=lambda t: entity_key(domain, t)))
@@ -355,7 +387,7 @@ def _candidate_values(
 ) -> list[Speech | str]:
     if category == "content":
         return [Speech(text=t) for t in speech]
-    values: list[str] = list(domain.entities_of(category))
+    values: list[str] = list(entities_of_category(domain, world, category))
     for h in commands:
         for alt in h.alternatives:
             if alt.action == action and position < len(alt.args) and isinstance(alt.args[position], str):
@@ -415,9 +447,41 @@ def _ground_actions(
     return tuple(grounded)
 
 
-def _initial_state(domain: Domain, start: str) -> State:
-    """The domain's initial state with the location set to the recording's start point."""
+def _trigger_effects(domain: Domain, trigger: ActionCall | None) -> tuple[tuple[int, StateValue], ...]:
+    """The trigger's postconditions as (variable index, value); one bound to a hole is unknown."""
+    if trigger is None or trigger.action not in domain.actions_by_name:
+        return ()
+    schema = domain.action(trigger.action)
+    variable = {v.name: i for i, v in enumerate(domain.state)}
+    binding = {p.name: a for p, a in zip(schema.params, trigger.args)}
+    effects: list[tuple[int, StateValue]] = []
+    for var, value in schema.postconditions.items():
+        if isinstance(value, ParamRef):
+            bound = binding.get(value.param)
+            if bound is None:
+                continue
+            value = UNKNOWN if isinstance(bound, Hole) else bound.text if isinstance(bound, Speech) else bound
+        effects.append((variable[var], value))
+    return tuple(effects)
+
+
+def _initial_state(
+    domain: Domain, start: str, given: Mapping[str, StateValue] | None = None,
+    effects: tuple[tuple[int, StateValue], ...] = (),
+) -> State:
+    """The state the recording starts in: ``given`` (the state the program leaves the robot in), or else the
+    domain's initial state with the location set to the recording's start point; then its trigger's effects
+    (the event happens before the first move, docs/verify.md "Runs")."""
     values: list[StateValue] = []
     for v in domain.state:
-        values.append(start if v.name == domain.location_variable else v.initial)
+        if given is not None:
+            if v.name not in given:
+                from tabula.errors import DomainError
+
+                raise DomainError("start_state", v.name, "the start state gives no value for this variable")
+            values.append(given[v.name])
+        else:
+            values.append(start if v.name == domain.location_variable else v.initial)
+    for i, value in effects:
+        values[i] = value
     return tuple(values)

@@ -2,7 +2,8 @@
 
 * **reachability** — every state can be reached from ``start`` (error);
 * **dead ends** — a state with no way out that is not a declared end (error); the declared ends are the
-  last visits of recordings that neither loop nor rejoin (or return to) another recording's state;
+  last visits of recordings that neither loop nor rejoin (or return to) another recording's state, and the
+  stops an ending event leads to ("until I say stop");
 * **nondeterminism** — a state with two ways out on the same event, two ways out without an event, or a
   branch attached without an event beside another way out (a *warning*: the program can still run, but
   which way it goes is not determined by what happens). An unguarded way out beside guarded ones is
@@ -10,7 +11,8 @@
   unguarded one is itself an attached branch;
 * **regions** — each sketched region (waypoint) of every recording is matched by the location of one of
   that recording's states (or the state it rejoins or returns to): the location is the region or lies inside it in the
-  world (error). Needs the recordings' waypoints, so it runs only when verifying a case.
+  world that recording saw (``worlds``; else ``world``) (error). Needs the recordings' waypoints, so it runs only
+  when verifying a case.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from dataclasses import dataclass
 from typing import Literal, Mapping, Sequence
 
 from tabula.model import World
-from tabula.model.program import START, Program
+from tabula.model.program import START, Program, Transition
 from tabula.program.render import describe_event, to_networkx
 
 __all__ = ["Finding", "check_structure", "declared_ends", "nondeterminism"]
@@ -50,19 +52,29 @@ def _continues_at(part) -> str | None:
 
 
 def declared_ends(program: Program) -> set[str]:
-    """Last visits of recordings that neither loop nor rejoin nor return to an earlier state."""
-    return {p.visits[-1] for p in program.recordings if p.visits and _continues_at(p) is None}
+    """Last visits of recordings that neither loop nor rejoin nor return to an earlier state, and stops."""
+    ends = {p.visits[-1] for p in program.recordings if p.visits and _continues_at(p) is None}
+    return ends | {s for p in program.recordings for s in getattr(p, "stops", ())}
 
 
-def _branch_starts(program: Program) -> dict[int, int]:
+def _outgoing(program: Program) -> dict[str, list[tuple[int, Transition]]]:
+    """State id -> its ways out ``(transition index, transition)``, in program order: the transitions are
+    indexed once, so the checks take time linear in the program's size."""
+    out: dict[str, list[tuple[int, Transition]]] = {}
+    for i, t in enumerate(program.transitions):
+        out.setdefault(t.source, []).append((i, t))
+    return out
+
+
+def _branch_starts(program: Program, outgoing: dict[str, list[tuple[int, Transition]]]) -> dict[int, int]:
     """Transition index -> recording index, for the transitions that attach a branch."""
     out = {}
     for part in program.recordings:
         if part.kind != "branch":
             continue
         first = part.visits[0] if part.visits else part.rejoins
-        for i, t in enumerate(program.transitions):
-            if t.source == part.source and t.target == first and t.event == part.trigger and i not in out:
+        for i, t in outgoing.get(part.source, ()):
+            if t.target == first and t.event == part.trigger and i not in out:
                 out[i] = part.index
                 break
     return out
@@ -70,10 +82,11 @@ def _branch_starts(program: Program) -> dict[int, int]:
 
 def nondeterminism(program: Program) -> list[Finding]:
     """States whose way out is not determined by the events (see the module docstring)."""
-    branches = _branch_starts(program)
+    outgoing = _outgoing(program)
+    branches = _branch_starts(program, outgoing)
     findings = []
     for state in program.states:
-        outs = [(i, t) for i, t in enumerate(program.transitions) if t.source == state.id]
+        outs = outgoing.get(state.id, [])
         reasons = []
         by_event: dict[object, list[int]] = {}
         for i, t in outs:
@@ -107,9 +120,11 @@ def check_structure(
     program: Program,
     waypoints: Mapping[int, Sequence[str]] | None = None,
     world: World | None = None,
+    worlds: Mapping[int, World] | None = None,
 ) -> list[Finding]:
     """Every structural finding of ``program``; ``waypoints`` (recording index -> sketched regions) and
-    ``world`` enable the regions check."""
+    ``world`` enable the regions check; ``worlds`` gives, by recording, the world it saw (a branch sees where
+    the program left the objects it moved) when that differs from ``world``."""
     findings: list[Finding] = []
     import networkx as nx  # here: networkx is slow to import and only this check needs it
 
@@ -131,13 +146,15 @@ def check_structure(
                                 program.initial))
     findings.extend(nondeterminism(program))
     if waypoints is not None:
-        findings.extend(_regions(program, waypoints, world))
+        findings.extend(_regions(program, waypoints, world, worlds or {}))
     return findings
 
 
-def _regions(program: Program, waypoints: Mapping[int, Sequence[str]], world: World | None) -> list[Finding]:
+def _regions(program: Program, waypoints: Mapping[int, Sequence[str]], default: World | None,
+             worlds: Mapping[int, World]) -> list[Finding]:
     findings = []
     for part in program.recordings:
+        world = worlds.get(part.index, default)
         states = [*part.visits, *([part.rejoins] if part.rejoins else [])]
         if getattr(part, "returns_to", None):
             states.append(part.returns_to)

@@ -104,17 +104,23 @@ def _round_step(enc: Encoding, name: str, r: int, i: int, before: list[int], hit
 
 
 def _replay_preconditions(enc: Encoding) -> None:
-    """A replayed candidate's precondition holds: on a variable not yet written in the cycle, by the
+    """Every cycle candidate's precondition holds in the replay — the whole round, not only the part the trace
+    replays, since the program repeats the cycle forever: on a variable not yet written in the cycle, by the
     state the first visits end in (a written one was checked in the first visits)."""
     f, N = enc.formula, enc.bound
     cands = enc.problem.candidates
     f.sink.comment("replay preconditions: a variable not yet written in the cycle has its end value")
+    effects = dict(enc.problem.loop_effects)  # or, when the trigger writes it, the trigger's value
     wrote = {v: FALSE for v in enc.state[N]}
     for i in range(N):
         for g in enc.candidates:
             for v, val in cands[g].pre:
-                if v in enc.state[N]:
-                    f.clause([-enc.replayed[0][i], -enc.act(i, g), wrote[v]] + enc.holds(N, v, val))
+                if v not in enc.state[N]:
+                    continue
+                if v not in effects:
+                    f.clause([-enc.in_cycle[i], -enc.act(i, g), wrote[v]] + enc.holds(N, v, val))
+                elif effects[v] is not None and effects[v] != val:
+                    f.clause([-enc.in_cycle[i], -enc.act(i, g), wrote[v]])
         wrote = {v: enc.upper(K("cycle-wrote", i + 1, v), [wrote[v]], [enc.in_cycle[i], enc.writes[i][v]])
                  for v in enc.state[N]}
 

@@ -124,7 +124,7 @@ class Bounds:
         todo = tuple(j for j in range(hk, t.k) if fH is None or fH[j - hk] == j)
         hinted = self.hint_actions(hk, todo)
         support = self.support_makers(sid, todo)
-        writes = self.replay_writes(key, visits, hinted) if mark is not None else ()
+        writes = self.replay_writes(key) if mark is not None else ()
         if writes is None:
             return INF, INF
         new = visits - (1 if t.rejoin and visits and mark is None else 0)  # a rejoin move may match the last waypoint
@@ -205,20 +205,17 @@ class Bounds:
             self._support_cache[key] = found
         return found
 
-    def replay_writes(self, key: tuple, least_f: int, least_a: int) -> tuple | None:
+    def replay_writes(self, key: tuple) -> tuple | None:
         """The writers of the values the replay surely reads that the state does not hold (None: no
         action writes one, or two reads there contradict each other)."""
         sid, mark = key[0], key[8]
         _, _, _, req, _, limit = mark
         state = self.t.states[sid]
-        if limit >= INF and all(state[v] is None or state[v] == val for v, val, _ in req):
-            return ()
-        replay = self.replay(key, least_f, least_a, None)[1]
-        if limit < replay:
-            return None
+        if limit < INF:
+            return None  # a whole round of the cycle cannot be safe
         out = []
-        for v, val, at in req:
-            if at < replay and state[v] is not None and state[v] != val:
+        for v, val, _ in req:  # the whole round must be safe: every position's requirement
+            if state[v] is not None and state[v] != val:
                 makers = self.makers.get((v, val))
                 if not makers:
                     return None

@@ -18,10 +18,10 @@ replay round may start from (``w >= wi``, ``h >= hk``), ``fW[w - wi]`` and ``fH[
 the greedy matchers stand after the cycle so far; ``req`` are the values the state at the end of the
 first visits must have for the replay's preconditions, each with the cycle position that reads it
 (a variable not yet written in the cycle is read in the replay from that end state,
-docs/semantics.md rule 6 and encodings/README.md 7; the replay stops at the first visit end where
-rules 1-3 hold, so a position it never reaches needs nothing), ``written`` the variables the cycle
-writes, and ``limit`` the first position whose requirement contradicts an earlier one (the replay
-must end before it). ``fine`` holds the cycle's length ``ell`` and, per start, the end of the
+docs/semantics.md rule 6 and encodings/README.md 7; every position counts, since the program repeats
+the whole round forever, and a variable the trigger sets is read from the trigger, so it is settled
+at once), ``written`` the variables the cycle writes, and ``limit`` the first position whose
+requirement contradicts an earlier one (NEVER while none does; a key with one is dropped). ``fine`` holds the cycle's length ``ell`` and, per start, the end of the
 cycle visit where each matcher completes (``OPEN``: in the current visit), so the replay's length
 is known for every continuation. The first nine fields are the *cost key*; two keys with equal cost
 keys in one visit differ only in how long the cycle, and so the replay, is.
@@ -89,15 +89,15 @@ class Space:
         if done:
             return edges
         for c in t.moves:
-            nxt = t.step(sid, c)
-            if nxt == DISABLED:
-                continue
             target = t.move_target[c]
             if visited >> target & 1:
                 if mark is not None and target == mark[0]:
-                    edge = self.close(key, c)
+                    edge = self.close(key, c)  # its precondition is read after the trigger: in ``req``
                     if edge is not None:
                         edges.append(edge)
+                continue
+            nxt = t.step(sid, c)
+            if nxt == DISABLED:
                 continue
             if mark is None and t.rejoin >> target & 1:
                 edge = self.rejoin(key, c)
@@ -121,6 +121,8 @@ class Space:
         det2 = det | t.cover[c]
         if mark is not None:
             mark2, fine2 = self._mark_act(mark, fine, hk, hk2, c)
+            if mark2[5] != NEVER:
+                return None  # a whole round of the cycle can never be safe
             advanced = mark2[2] != mark[2][hk2 - hk:]
         else:
             mark2, fine2, advanced = None, None, False
@@ -137,7 +139,7 @@ class Space:
         mloc, fW, fH, req, written, limit = mark
         t = self.t
         ell, endW, endH = fine
-        req2, limit2 = _require(req, written, limit, t.pre_vars[c], ell)
+        req2, limit2 = _require(req, written, limit, t.pre_vars[c], ell, t.effects)
         fH2 = tuple(t.advance_h(x, c) for x in fH[hk2 - hk:])
         endH2 = tuple(e if e is not None or x < t.k else OPEN for e, x in zip(endH[hk2 - hk:], fH2))
         return (mloc, fW, fH2, req2, written | t.post_vars[c], limit2), (ell + 1, endW, endH2)
@@ -157,11 +159,12 @@ class Space:
         met = t.met(wi2, hk2, det2)
         if mark is not None:
             mark2, fine2 = self._mark_move(mark, fine, wi, wi2, hk, hk2, c)
-            return [] if met else [Edge(c, STEP, base + (mark2, fine2), cost, 1)]
+            return [] if met or mark2[5] != NEVER else [Edge(c, STEP, base + (mark2, fine2), cost, 1)]
         edges = [Edge(c, STEP, base + (None, None), cost, 1)]
         if not met:
             mark2, fine2 = self._new_mark(wi2, hk2, target, c)
-            edges.append(Edge(c, STEP, base + (mark2, fine2), cost, 1))
+            if mark2[5] == NEVER:
+                edges.append(Edge(c, STEP, base + (mark2, fine2), cost, 1))
         return edges
 
     def _new_mark(self, wi: int, hk: int, target: int, c: int):
@@ -169,7 +172,7 @@ class Space:
         t = self.t
         fW = tuple(t.advance_w(w, c) for w in range(wi, t.m + 1))
         fH = tuple(t.advance_h(h, c) for h in range(hk, t.k + 1))
-        req, limit = _require((), 0, NEVER, t.pre_vars[c], 0)
+        req, limit = _require((), 0, NEVER, t.pre_vars[c], 0, t.effects)
         endW = tuple(OPEN if x == t.m else None for x in fW)
         endH = tuple(OPEN if x == t.k else None for x in fH)
         return (target, fW, fH, req, t.post_vars[c], limit), (1, endW, endH)
@@ -178,7 +181,7 @@ class Space:
         mloc, fW, fH, req, written, limit = mark
         t = self.t
         ell, endW, endH = fine
-        req2, limit2 = _require(req, written, limit, t.pre_vars[c], ell)
+        req2, limit2 = _require(req, written, limit, t.pre_vars[c], ell, t.effects)
         fW2 = tuple(t.advance_w(x, c) for x in fW[wi2 - wi:])
         fH2 = tuple(t.advance_h(x, c) for x in fH[hk2 - hk:])
         endW2 = _ends(endW[wi2 - wi:], fW2, t.m, ell)
@@ -194,24 +197,22 @@ class Space:
         return Edge(c, REJOIN, None, 0 if has or loc < 0 else t.ew, 1)
 
     def close(self, key: tuple, c: int) -> Edge | None:
-        """The move back to the marked visit: the replay must finish (rules 1-3 at a visit end)
-        before it reaches a position whose precondition the end state does not meet."""
+        """The move back to the marked visit: the replay must finish (rules 1-3 at a visit end), and one
+        whole round of the cycle must be safe from the end state, since the program repeats it forever
+        (docs/semantics.md, "Revisits and lassos"; the trigger's effects were settled in ``req``)."""
         sid, wi, hk, det, loc, visited, has, made, mark, fine = key
         t = self.t
         mloc, fW, fH, req, written, limit = mark
-        if det != t.full:
+        if det != t.full or limit != NEVER:
             return None  # a replay repeats actions: it covers nothing new
         state = t.states[sid]
         for v, val, at in req:
             if state[v] is not None and state[v] != val:
-                limit = min(limit, at)
+                return None
         replay = self.replay_length(wi, hk, fW, fH, fine)
         if replay is None:
             return None
-        rounds, length = replay
-        if (rounds > 1 and limit != NEVER) or length > limit:
-            return None
-        return Edge(c, CLOSE, None, 0 if has else t.ew, length)
+        return Edge(c, CLOSE, None, 0 if has else t.ew, replay[1])
 
     def replay_length(self, wi: int, hk: int, fW: tuple, fH: tuple, fine) -> tuple[int, int] | None:
         """Rounds and actions the replay takes until rules 1-3 hold at a visit end, or None when the
@@ -228,14 +229,19 @@ class Space:
         return rounds, (rounds - 1) * ell + max(ends)
 
 
-def _require(req: tuple, written: int, limit: int, pre, at: int) -> tuple[tuple, int]:
+def _require(req: tuple, written: int, limit: int, pre, at: int, effects: dict) -> tuple[tuple, int]:
     """``req`` plus the preconditions, read at cycle position ``at``, on variables the cycle has not
-    written; a requirement contradicting an earlier one lowers ``limit`` to ``at`` instead."""
+    written; a requirement contradicting an earlier one lowers ``limit`` to ``at`` instead. A variable the
+    trigger sets (``effects``) is read from the trigger at the top of every round: settled here."""
     if not pre:
         return req, limit
     out = {v: (val, pos) for v, val, pos in req}
     for v, val in pre:
         if written >> v & 1:
+            continue
+        if v in effects:
+            if effects[v] is not None and effects[v] != val:
+                limit = min(limit, at)
             continue
         have = out.get(v)
         if have is None:

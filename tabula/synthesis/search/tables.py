@@ -44,6 +44,8 @@ class Tables:
         self.rejoin = _mask(self.target_index[t] for t in p.rejoin if t in self.target_index)
         self.pre_vars = tuple(tuple(p.candidates[c].pre) for c in range(self.n))
         self.post_vars = tuple(_mask(v for v, _ in p.candidates[c].post) for c in range(self.n))
+        self.effects = dict(p.loop_effects)
+        """The trigger's effects (variable index -> value): each lasso round starts with them."""
         self.free_hint = tuple(any(self.is_move[c] for c in ms) for ms in p.hint_matches)
         self._states: dict[State, int] = {}
         self.states: list[State] = []
@@ -73,6 +75,10 @@ class Tables:
             state = self.states[sid]
             nxt = row[c] = self.intern(self.p.apply(g, state)) if self.p.enabled(g, state) else DISABLED
         return nxt
+
+    def rewait(self, sid: int) -> int:
+        """The state a lasso round starts in: ``sid`` after the trigger's effects (TraceProblem.rewait)."""
+        return self.intern(self.p.rewait(self.states[sid])) if self.effects else sid
 
     # ---------------------------------------------------------- progress
 

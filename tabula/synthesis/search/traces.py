@@ -60,6 +60,7 @@ def _replay(t: Tables, labels: list[int], start: int) -> list[int]:
     cycle = labels[start:]
     out: list[int] = []
     for _ in range(t.m + t.k + 2):
+        sid = t.rewait(sid)  # each round waits for the trigger again
         for pos, c in enumerate(cycle):
             sid, w, h, det = _apply(t, sid, w, h, det, c)
             out.append(c)
