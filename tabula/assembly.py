@@ -5,8 +5,10 @@ A branch plans from the robot state the program leaves the robot in at the state
 heard, and in the world as the program leaves it there. The verifier's configuration graph knows every
 robot state those states are reached in; a variable on which they differ is *unknown* (it meets no
 precondition until an action sets it), so a plan admissible from the merged state is admissible from each.
-After folding a recording in, the program must pass the structural checks and precondition safety; a
-rejoin or return that breaks them is ruled out and the recording synthesized again.
+After folding a recording in, the program must pass the structural checks, precondition safety and the
+safety constraints (spoken, and the world's avoid regions); a rejoin or return that breaks them is ruled out
+and the recording synthesized again. Patrol constraints are checked on the whole program (docs/semantics.md,
+"Spoken constraints").
 """
 
 from __future__ import annotations
@@ -14,15 +16,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Mapping, Sequence
 
-from tabula.model import Domain, World, WorldObject
-from tabula.model.program import Program
+from tabula.model import Constraint, Domain, World, WorldObject
+from tabula.model.program import START, Program
 from tabula.model.robot import StateValue, merge_values
 from tabula.program.simulate import StepGraph
+from tabula.synthesis.constraints import within, world_avoid_regions
 from tabula.verify.configs import ConfigGraph
+from tabula.verify.ltl import Always, Atom, Counterexample, Eventually, Not, Property, check_property
+from tabula.verify.report import constraint_property
 from tabula.verify.safety import check_safety
 from tabula.verify.structure import check_structure
 
-__all__ = ["Start", "recording_start", "program_problem", "moved"]
+__all__ = ["Start", "recording_start", "program_problem", "moved", "been_at", "constraint_breach", "liveness_breach"]
 
 
 @dataclass(frozen=True)
@@ -92,13 +97,78 @@ def moved(world: World, name: str, container: str) -> World:
 
 
 def program_problem(program: Program, domain: Domain, waypoints: Mapping[int, Sequence[str]],
-                    worlds: Mapping[int, World]) -> str | None:
-    """Why ``program`` is not right — its first structural error or unsafe step, in words — or None."""
+                    worlds: Mapping[int, World], constraints: Sequence[Constraint] = (),
+                    world: World | None = None) -> str | None:
+    """Why ``program`` is not right — its first structural error, unsafe step or broken safety constraint
+    (``constraints``, and the avoid regions of ``world``, which gives inside-ness), in words — or None."""
     findings = check_structure(program, waypoints, None, worlds)
     errors = [f for f in findings if f.severity == "error"]
     if errors:
         return errors[0].message
-    safety = check_safety(ConfigGraph(StepGraph(program, domain)))
+    configs = ConfigGraph(StepGraph(program, domain))
+    safety = check_safety(configs)
     if not safety.ok:
         return safety.violations[0].message
+    return constraint_breach(configs, [c for c in constraints if c.is_safety], world)
+
+
+def _said(c: Constraint) -> str:
+    return f"{c.text!r} ({c.property})"
+
+
+def constraint_breach(configs: ConfigGraph, constraints: Sequence[Constraint], world: World | None) -> str | None:
+    """The first of ``constraints`` (then the avoid regions of ``world``) some run breaks, in words, or None."""
+    checks = [(constraint_property(c), f"the spoken constraint {_said(c)}") for c in constraints]
+    if world is not None:
+        checks += [(Property(f"always !at({r})", Always(Not(Atom("at", r, text=f"at({r})")))),
+                    f"the avoid region {r} (always !at({r}))") for r in world_avoid_regions(world)]
+    for prop, what in checks:
+        if check_property(configs, prop, world).counterexample is not None:
+            return f"a run breaks {what}"
+    return None
+
+
+def been_at(program: Program | None, world: World, listening: Sequence[str], firsts: Sequence[str]) -> tuple[str, ...]:
+    """The places of ``firsts`` (first places of order constraints) every run of ``program`` has been at when it
+    reaches a state of ``listening``: no way from ``start`` gets there without a state in the place."""
+    if program is None:
+        return ()
+    found = []
+    for first in dict.fromkeys(firsts):
+        at_first = {s.id for s in program.states if within(world, s.location, first)}
+        if START in at_first:
+            found.append(first)
+            continue
+        reached, frontier = {START}, [START]
+        while frontier:
+            for t in program.outgoing(frontier.pop()):
+                if t.target not in reached and t.target not in at_first:
+                    reached.add(t.target)
+                    frontier.append(t.target)
+        if not reached & set(listening):
+            found.append(first)
+    return tuple(found)
+
+
+def _stops_visiting(cx: Counterexample, place: str) -> str:
+    """How a run that breaks ``always eventually at(place)`` goes on forever, in words."""
+    loop = cx.steps[cx.loop_start:]
+    if any(st.position.kind == "wait" for st in loop):
+        return f"a run ends waiting at {loop[0].position.location} forever"
+    where = ", ".join(dict.fromkeys(st.position.location for st in loop))
+    return f"a run goes round {where} forever without {place}"
+
+
+def liveness_breach(program: Program, domain: Domain, constraints: Sequence[Constraint],
+                    world: World | None) -> str | None:
+    """Why ``program`` breaks the first patrol constraint it breaks — and what to sketch — or None."""
+    configs = None
+    for c in (c for c in constraints if c.kind == "patrol"):
+        for place in c.places:
+            configs = configs or ConfigGraph(StepGraph(program, domain))
+            prop = Property(f"always eventually at({place})", Always(Eventually(Atom("at", place, text=f"at({place})"))))
+            cx = check_property(configs, prop, world).counterexample
+            if cx is not None:
+                return (f"the program does not keep the spoken constraint {_said(c)}: {_stops_visiting(cx, place)}; "
+                        f"sketch a loop through {' and '.join(c.places)}")
     return None

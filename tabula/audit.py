@@ -74,10 +74,12 @@ def session_worlds(session: Session) -> dict[int, World]:
     return {o.index: o.problem.world for o in session.outcomes if o.ok}
 
 
-def verify_session(session: Session, properties: Sequence[str | Property] = ()) -> VerificationReport:
-    """:func:`tabula.verify.verify_program` on a session's program, with its world and sketches."""
+def verify_session(session: Session, properties: Sequence[str | Property] = (), *,
+                   constraints: bool = True) -> VerificationReport:
+    """:func:`tabula.verify.verify_program` on a session's program, with its world and sketches (and, unless
+    ``constraints`` is False, its spoken constraints and the world's avoid regions)."""
     program = session.program
     if program is None:
         raise SynthesisError("no program to verify: the first recording has no admissible trace")
     return verify_program(program, session.domain, properties, world=session.world,
-                          waypoints=session_waypoints(session), worlds=session_worlds(session))
+                          waypoints=session_waypoints(session), worlds=session_worlds(session), constraints=constraints)

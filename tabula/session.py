@@ -17,17 +17,20 @@ Recording *i* depends on the recordings before it (the world they changed, the s
 attach to, the robot state and the world the program leaves there), so adding, removing or replacing a
 recording re-synthesizes it and those after it; results of the recordings before it are kept. Each
 recording's program is checked before it is kept (structure and precondition safety): a rejoin that would
-make it unsafe is ruled out, and a recording with no safe program counts as infeasible.
+make it unsafe is ruled out, and a recording with no safe program counts as infeasible. Spoken constraints are
+program-wide: what any recording says binds every recording's synthesis, so a change in what the recordings say
+re-synthesizes them all (docs/semantics.md, "Spoken constraints").
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import partial
 from pathlib import Path
-from typing import Callable, Mapping
+from typing import Callable, Mapping, Sequence
 
 from tabula.errors import InputError, SketchError
-from tabula.model import Case, Domain, Hints, Penalties, PolylineSketch, Recording, World
+from tabula.model import Case, Constraint, Domain, Hints, Penalties, PolylineSketch, Recording, World
 from tabula.model.case import MapRef
 from tabula.model.names import RECORDING_LIMIT
 from tabula.model.program import START, Program
@@ -38,10 +41,13 @@ from tabula.sketch import Waypoints, waypoints_from_regions
 from tabula.synthesis import SynthesisResult, TraceProblem, build_problem, get_backend
 from tabula.synthesis.result import Status
 
-__all__ = ["Outcome", "Session", "HintSource"]
+__all__ = ["Outcome", "Session", "HintSource", "BLAME_NODES"]
 
 HintSource = Callable[[str, Domain, World], Hints]
 """Turns an utterance into hints (the language front end, or a table in tests)."""
+
+BLAME_NODES = 200_000
+"""A* nodes for each re-solve that tells whether a spoken constraint is why a recording has no admissible trace."""
 
 
 def _parse_with_language(utterance: str, domain: Domain, world: World) -> Hints:
@@ -56,7 +62,8 @@ class Outcome:
     the program with it folded in (None when it has no admissible trace, or no safe one).
 
     ``ruled_out`` says which rejoins or returns were ruled out because the program would not have been
-    safe with them; ``unsafe`` says why no safe program exists when that is why the result is infeasible."""
+    safe with them; ``unsafe`` says why no safe program exists when that is why the result is infeasible;
+    ``liveness`` says which patrol constraint the whole program breaks, when that is why (the last recording)."""
 
     index: int
     recording: Recording
@@ -70,6 +77,7 @@ class Outcome:
     plan: EventPlan = EventPlan()
     ruled_out: tuple[str, ...] = ()
     unsafe: str | None = None
+    liveness: str | None = None
 
     @property
     def ok(self) -> bool:
@@ -104,6 +112,8 @@ class Session:
         self.time_limit = time_limit
         self._recordings: list[Recording] = []
         self._outcomes: list[Outcome] = []
+        self._constraints: tuple[Constraint, ...] = ()
+        self._sayers: dict[Constraint, int] = {}  # the first recording saying each constraint
 
     @classmethod
     def from_case(cls, case: Case, base_dir: str | Path | None = None, **options) -> "Session":
@@ -158,11 +168,13 @@ class Session:
     def _edit(self, start: int, change: Callable[[], None]) -> None:
         """Apply ``change`` to the recordings and re-synthesize from ``start``; undo both if that raises."""
         recordings, outcomes = list(self._recordings), list(self._outcomes)
+        constraints, sayers = self._constraints, self._sayers
         change()
         try:
             self._resynthesize(start)
         except Exception:
             self._recordings, self._outcomes = recordings, outcomes
+            self._constraints, self._sayers = constraints, sayers
             raise
 
     @staticmethod
@@ -184,6 +196,12 @@ class Session:
         return self._outcomes[-1].world_after if self._outcomes else self.initial_world
 
     @property
+    def constraints(self) -> tuple[Constraint, ...]:
+        """The spoken constraints every recording is synthesized under: all that the recordings say, in recording
+        order (docs/semantics.md, "Spoken constraints")."""
+        return self._constraints
+
+    @property
     def failed(self) -> Outcome | None:
         """The first recording without an admissible trace, if any."""
         return next((o for o in self._outcomes if not o.ok), None)
@@ -199,11 +217,59 @@ class Session:
     # ------------------------------------------------------------ synthesis
 
     def _resynthesize(self, start: int) -> None:
+        """Synthesize from recording ``start`` on, under the constraints the recordings say: when they say other
+        constraints than the set in use, from recording 0 again under the new set (after the first round the set
+        only grows, so this ends). Then the whole program must keep the patrol constraints."""
+        if self._outcomes and self._outcomes[-1].liveness is not None:
+            start = min(start, len(self._outcomes) - 1)  # it failed only as the end of the whole program
+        first = True
+        while True:
+            self._synthesize_from(start)
+            said = self._said()
+            if set(said) <= set(self._constraints) and (not first or set(said) == set(self._constraints)):
+                break
+            self._constraints = said if first else tuple(dict.fromkeys(self._constraints + said))
+            start, first = 0, False
+        self._check_liveness()
+
+    def _synthesize_from(self, start: int) -> None:
+        """Synthesize recordings ``start`` on, up to the first infeasible one, or up to one that says a constraint
+        the set in use lacks."""
         del self._outcomes[start:]
         for index in range(start, len(self._recordings)):
             if self._outcomes and not self._outcomes[-1].ok:
                 return
-            self._outcomes.append(self._synthesize(index))
+            outcome = self._synthesize(index)
+            if outcome is None:
+                return
+            self._outcomes.append(outcome)
+
+    def _said(self) -> tuple[Constraint, ...]:
+        """Every constraint the recordings say, in order: from their hints, or, for those synthesis did not reach,
+        parsed in the world as it is."""
+        said: dict[Constraint, int] = {}
+        for o in self._outcomes:
+            for c in o.hints.constraints:
+                said.setdefault(c, o.index)
+        for index in range(len(self._outcomes), len(self._recordings)):
+            for c in self.hint_source(self._recordings[index].utterance, self.domain, self.world).constraints:
+                said.setdefault(c, index)
+        self._sayers = {**said, **{c: i for c, i in self._sayers.items() if c not in said}}
+        return tuple(said)
+
+    def _check_liveness(self) -> None:
+        """The whole program keeps every patrol constraint, or its last recording has no admissible program."""
+        if not any(c.kind == "patrol" for c in self._constraints) or len(self._outcomes) != len(self._recordings):
+            return
+        last = self._outcomes[-1] if self._outcomes else None
+        if last is None or not last.ok:
+            return
+        from tabula.assembly import liveness_breach
+
+        why = liveness_breach(last.program, self.domain, self._constraints, self.world)  # type: ignore[arg-type]
+        if why is not None:
+            self._outcomes[-1] = replace(last, result=_infeasible(last.result, why), program=None,
+                                         world_after=last.world_before, unsafe=why, liveness=why)
 
     def _waypoints(self, index: int, recording: Recording, world: World) -> Waypoints:
         sketch = recording.sketch
@@ -214,11 +280,14 @@ class Session:
             return waypoints_from_regions(regions)
         return waypoints_from_regions(sketch.regions)
 
-    def _synthesize(self, index: int) -> Outcome:
-        """Synthesize recording ``index`` and fold it into the program (docs/semantics.md, "Program assembly")."""
+    def _synthesize(self, index: int) -> Outcome | None:
+        """Synthesize recording ``index`` and fold it into the program (docs/semantics.md, "Program assembly");
+        None when it says a constraint the set in use lacks (every recording is then synthesized again)."""
         recording = self._recordings[index]
         world = self.world
         hints = self.hint_source(recording.utterance, self.domain, world)
+        if not set(hints.constraints) <= set(self._constraints):
+            return None
         waypoints = self._waypoints(index, recording, world)
         if not (waypoints.points or hints.commands or hints.detached):
             raise SketchError(
@@ -229,30 +298,81 @@ class Session:
         draft = Outcome(index, recording, hints, waypoints, None, None, world, world, None, plan)  # type: ignore[arg-type]
         return self._fold_safely(draft)
 
-    def _start(self, draft: Outcome) -> tuple[Mapping[str, object] | None, World]:
+    def _start(self, draft: Outcome) -> tuple[Mapping[str, object] | None, World, tuple[str, ...]]:
         """The robot state (before its trigger) and the world a recording plans in: where the program leaves
-        them at the states its trigger is heard at; for the main recording, the initial state and the world."""
+        them at the states its trigger is heard at (also returned); for the main recording, the initial state
+        and the world."""
         from tabula.assembly import recording_start
         from tabula.program.fold import listening_states, source_state
 
         program = self.program
         if program is None:
-            return None, draft.world_before
+            return None, draft.world_before, ()
         source = START if draft.plan.scope == "main" else \
             source_state(program, draft.waypoints.start, draft.index, draft.world_before)
-        found = recording_start(program, self.domain, draft.world_before,
-                                listening_states(program, source, draft.plan.scope))
-        return (found.state, found.world) if found is not None else (None, draft.world_before)
+        listening = listening_states(program, source, draft.plan.scope)
+        found = recording_start(program, self.domain, draft.world_before, listening)
+        return (found.state, found.world, listening) if found is not None else (None, draft.world_before, listening)
+
+    def _check_sketch(self, draft: Outcome, world: World, been: Sequence[str]) -> None:
+        """A sketch that itself goes against a constraint (into an avoided place, or against an order) is bad
+        input: the spoken and the sketched intent disagree (docs/semantics.md, "Spoken constraints")."""
+        from tabula.synthesis.constraints import sketch_conflict
+
+        found = sketch_conflict(self._constraints, world, draft.waypoints.start, draft.waypoints.points, been)
+        if found is None:
+            return
+        if found.constraint is None:
+            why = "which the world marks avoid"
+        else:
+            c = found.constraint
+            who = draft.index if c in draft.hints.constraints else self._sayers.get(c)
+            said = "the utterance" if who == draft.index else f"recording {who}" if who is not None else "a recording"
+            why = f"but {said} says {c.text!r} ({c.property})"
+        raise SketchError(f"recordings[{draft.index}].sketch", found.region,
+                          f"{found.describe()}, {why}: the spoken and the sketched intent disagree")
+
+    def _problem(self, draft: Outcome, program: Program | None, start: Mapping[str, object] | None, world: World,
+                 been: Sequence[str], forbidden: frozenset[str], constraints: Sequence[Constraint]) -> TraceProblem:
+        """The recording's trace problem, in ``world`` from ``start``, rejoins into ``forbidden`` states ruled out."""
+        return build_problem(
+            self.domain, world, draft.waypoints, starting_hints(draft.hints), self.penalties,
+            rejoin=_locations(program), forbidden_rejoin=_locations(program, set(forbidden), complement=True),
+            start_state=start, constraints=constraints, been_at=been,
+        )
+
+    def _blame(self, outcome: Outcome, build: Callable[[Sequence[Constraint]], TraceProblem]) -> Outcome:
+        """An infeasible recording that the spoken constraints make infeasible says which: those without which it
+        has an admissible trace (each alone, else all together), found by A* re-solves of :data:`BLAME_NODES`."""
+        result, said = outcome.result, outcome.problem.constraints
+        safety = [c for c in said if c.is_safety]
+        if result.status is not Status.infeasible or not safety:
+            return outcome
+        from tabula.synthesis.backends.astar import AStarBackend
+
+        def feasible(kept: Sequence[Constraint]) -> bool:
+            return AStarBackend(node_limit=BLAME_NODES).solve(build(kept), time_limit=self.time_limit).ok
+
+        blamed = [c for c in safety if feasible([x for x in said if x != c])]
+        if not blamed and len(safety) > 1 and feasible([c for c in said if not c.is_safety]):
+            blamed = safety
+        if not blamed:
+            return outcome
+        named = "; ".join(f"{c.text!r} ({c.property})" for c in blamed)
+        what = f"the spoken constraints {named} rule" if len(blamed) > 1 else f"the spoken constraint {named} rules"
+        return replace(outcome, result=result.model_copy(update={"reason": f"{result.reason}; {what} out every trace"}))
 
     def _fold_safely(self, draft: Outcome) -> Outcome:
         """Solve and fold ``draft``'s recording; a rejoin or return that makes the program wrong (structure or
         precondition safety) is ruled out and the recording solved (or only folded) again, until the program is
         right, no admissible trace is left, or nothing is left to rule out (infeasible: no safe program)."""
-        from tabula.assembly import program_problem
+        from tabula.assembly import been_at, program_problem
         from tabula.program.fold import attach
 
         program, plan, world = self.program, draft.plan, draft.world_before
-        start, problem_world = self._start(draft)
+        start, problem_world, listening = self._start(draft)
+        been = been_at(program, problem_world, listening, [c.places[0] for c in self._constraints if c.kind == "order"])
+        self._check_sketch(draft, problem_world, been)
         worlds = {**{o.index: o.problem.world for o in self._outcomes}, draft.index: problem_world}
         sketched = {**{o.index: tuple(o.waypoints.points) for o in self._outcomes},
                     draft.index: tuple(draft.waypoints.points)}
@@ -261,23 +381,21 @@ class Session:
         outcome, solve = draft, True
         while True:
             if solve:
-                problem = build_problem(
-                    self.domain, problem_world, draft.waypoints, starting_hints(draft.hints), self.penalties,
-                    rejoin=_locations(program), forbidden_rejoin=_locations(program, forbidden, complement=True),
-                    start_state=start,
-                )
+                build = partial(self._problem, draft, program, start, problem_world, been, frozenset(forbidden))
+                problem = build(self._constraints)
                 outcome = replace(draft, problem=problem, result=self.backend.solve(problem, time_limit=self.time_limit))
             outcome = replace(outcome, ruled_out=tuple(ruled_out))
             if not outcome.result.ok:
-                return _explain_unknown(outcome)
+                return self._blame(_explain_unknown(outcome), build)
             folded = attach(
                 program, self.domain.name, draft.index, draft.waypoints.start, outcome.result.trace, plan.trigger,
                 self.domain.move_action, draft.recording.utterance, world=world, scope=plan.scope, rearm=plan.rearm,
                 until=plan.until, forbidden=frozenset(forbidden),
             )
-            wrong = program_problem(folded, self.domain, sketched, worlds)
+            after = world.with_objects(outcome.result.created)
+            wrong = program_problem(folded, self.domain, sketched, worlds, self._constraints, after)
             if wrong is None:
-                return replace(outcome, world_after=world.with_objects(outcome.result.created), program=folded)
+                return replace(outcome, world_after=after, program=folded.model_copy(update={"constraints": self._constraints}))
             part = folded.recordings[-1]
             joined = part.rejoins or part.returns_to
             if joined is None:

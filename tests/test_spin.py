@@ -148,7 +148,7 @@ def test_spin_agrees_on_every_example(path):
     model = export_promela(report.configs.steps, [r.property for r in report.properties], world=session.world)
     verdicts = run_spin(model)
     assert verdicts[SAFETY] == report.safety.ok
-    assert [verdicts[f"p{i}"] for i in range(len(texts))] == [r.holds for r in report.properties]
+    assert [verdicts[f"p{i}"] for i in range(len(report.properties))] == [r.holds for r in report.properties]
 
 
 def test_spin_cross_check_returns_the_agreed_verdicts():

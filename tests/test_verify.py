@@ -123,7 +123,13 @@ def test_every_example_verifies(path):
     assert not report.errors
     assert not report.nondeterministic
     assert report.safety.ok
-    assert {r.property.text: r.holds for r in report.properties} == expected
+    given, defaults = report.properties[:len(expected)], report.properties[len(expected):]
+    assert {r.property.text: r.holds for r in given} == expected
+    assert {r.property.text: r.holds for r in defaults} == EXAMPLE_DEFAULT_CHECKS.get(path.stem, {})
+
+
+EXAMPLE_DEFAULT_CHECKS = {"spill": {"always !at(spill)": True}}
+"""What ``tabula verify`` checks besides the given properties: the spill is an avoid region of the world."""
 
 
 # ---------------------------------------------------------------- nondeterminism and unsafe branches

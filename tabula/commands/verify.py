@@ -3,7 +3,8 @@
 The input is a case (synthesized first) or a program file (``tabula synthesize --format json``).
 Exit status 0 when every check and property holds, 1 when one fails (its counterexample is printed;
 also when a recording has no admissible trace), 2 for bad input (a property that does not parse names
-the property and the position). Nondeterminism is reported as a warning and does not fail the check.
+the property and the position). Nondeterminism is reported as a warning and does not fail the check. The
+program's spoken constraints and the world's avoid regions are checked too, unless ``--no-constraints``.
 See docs/verify.md for the property language and its semantics.
 """
 
@@ -27,6 +28,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--backend", default="astar", help="synthesis backend for a case (default: astar)")
     parser.add_argument("--export-yasmin", metavar="FILE", help="also write the program as YASMIN-style XML")
     parser.add_argument("--export-promela", metavar="FILE", help="also write the Promela model (with the properties)")
+    parser.add_argument("--no-constraints", action="store_true",
+                        help="skip the default checks: the spoken constraints and the world's avoid regions")
     parser.add_argument("--spin", action="store_true",
                         help="cross-check every verdict with SPIN (needs spin and gcc); a disagreement exits 2")
 
@@ -52,7 +55,8 @@ def run(args: argparse.Namespace) -> int:
         return 1
     properties = parse_properties(args.property, loaded.program, loaded.domain, loaded.world)
     report = verify_program(loaded.program, loaded.domain, properties, world=loaded.world, waypoints=loaded.waypoints,
-                            worlds=loaded.worlds)
+                            worlds=loaded.worlds, constraints=not args.no_constraints)
+    properties = tuple(r.property for r in report.properties)  # the default checks too
     spin = None
     if args.spin or args.export_promela:
         from tabula.verify.crosscheck import spin_cross_check

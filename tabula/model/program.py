@@ -13,13 +13,13 @@ from __future__ import annotations
 from functools import cached_property
 from typing import Literal
 
-from pydantic import Field, StrictInt, model_validator
+from pydantic import Field, SerializerFunctionWrapHandler, StrictInt, model_serializer, model_validator
 
 from tabula.errors import InputError
 
 from tabula.model.case import Utterance
 from tabula.model.domain import Frozen
-from tabula.model.hints import ActionCall
+from tabula.model.hints import ActionCall, Constraint
 from tabula.model.names import Name
 from tabula.model.trace import GroundAction
 
@@ -70,13 +70,25 @@ class RecordingPart(Frozen):
 
 
 class Program(Frozen):
-    """A program automaton; :mod:`tabula.program` builds, renders and simulates it."""
+    """A program automaton; :mod:`tabula.program` builds, renders and simulates it.
+
+    ``constraints`` are the spoken constraints it was synthesized under (``tabula verify`` checks them); the
+    JSON form leaves the field out when there are none."""
 
     domain: Name
     states: tuple[ProgramState, ...]
     transitions: tuple[Transition, ...]
     recordings: tuple[RecordingPart, ...]
     initial: Name = START
+    constraints: tuple[Constraint, ...] = ()
+
+    @model_serializer(mode="wrap")
+    def _without_no_constraints(self, handler: SerializerFunctionWrapHandler) -> dict:
+        """The dump of a program without constraints is what it was before programs carried them."""
+        data = handler(self)
+        if not self.constraints:
+            data.pop("constraints", None)
+        return data
 
     @model_validator(mode="after")
     def _consistent(self) -> "Program":

@@ -1,4 +1,4 @@
-"""An independent trace checker: replays a trace against rules 1-7 and recomputes its cost.
+"""An independent trace checker: replays a trace against rules 1-8 and recomputes its cost.
 
 It shares no code with the backends' search or encodings: it reads the schemas of the domain
 directly, splits the trace into visits and checks each rule on the whole trace, the way a
@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from tabula.model import GroundAction, Hole, ParamRef, Speech, Trace
+from tabula.synthesis.constraint_check import constraint_violations
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Cost
 
@@ -39,7 +40,7 @@ class _Visit:
 
 
 def check(problem: TraceProblem, trace: Trace) -> Report:
-    """Alias of :func:`evaluate`; a report whose ``admissible`` says whether rules 1-7 hold."""
+    """Alias of :func:`evaluate`; a report whose ``admissible`` says whether rules 1-8 hold."""
     return evaluate(problem, trace)
 
 
@@ -54,6 +55,7 @@ def evaluate(problem: TraceProblem, trace: Trace) -> Report:
     _check_conditions_and_cost(problem, visits, report)
     _check_requirements(problem, visits, report)
     _check_metadata(trace, visits, report)
+    report.violations.extend(constraint_violations(problem, trace))  # rule 8, from the constraints themselves
     return report
 
 

@@ -17,6 +17,7 @@ from typing import Iterable, Mapping
 from tabula.model import (
     ActionCall,
     CommandHint,
+    Constraint,
     Domain,
     GroundAction,
     Hints,
@@ -79,6 +80,10 @@ class TraceProblem:
     are those effects again, as ``(variable index, value)``: a lasso waits for the trigger at the top of
     every round, so the move that closes it, and each later move into the cycle's first visit, starts in
     the state after them (docs/semantics.md, "Revisits and lassos").
+    ``constraints`` are the spoken constraints the problem was built under and ``been_at`` the first places of
+    order constraints the recording starts having been at; they are compiled into the candidates, targets and
+    state (one extra variable per order constraint, after the domain's), and the checker reads them
+    (docs/semantics.md, "Spoken constraints").
     """
 
     domain: Domain
@@ -97,6 +102,8 @@ class TraceProblem:
     tail: tuple[str, ...] = ()
     speech: tuple[str, ...] = field(default=())
     loop_effects: tuple[tuple[int, StateValue], ...] = ()
+    constraints: tuple[Constraint, ...] = ()
+    been_at: tuple[str, ...] = ()
 
     # ------------------------------------------------------------ lookups
 
@@ -281,13 +288,18 @@ def build_problem(
     *,
     start_state: Mapping[str, StateValue] | None = None,
     forbidden_rejoin: Iterable[str] = (),
+    constraints: Iterable[Constraint] | None = None,
+    been_at: Iterable[str] = (),
 ) -> TraceProblem:
     """Ground one recording's trace problem (rule 7 move targets, candidate actions, initial state).
 
     ``start_state`` is the robot state the recording starts in before its trigger (by variable name;
     default: the domain's initial state at the start point): a branch starts where the program leaves the
     robot. ``forbidden_rejoin`` are locations the trace may still visit but not rejoin (a rejoin there would
-    be unsafe, docs/semantics.md "Program assembly")."""
+    be unsafe, docs/semantics.md "Program assembly"). ``constraints`` (default: the hints' own) and the world's
+    avoid regions are compiled in by :func:`tabula.synthesis.constraints.constrain`, with ``been_at``."""
+    from tabula.synthesis.constraints import constrain
+
     penalties = penalties or Penalties()
     commands = hints.commands
     _check_hints(domain, commands)
@@ -298,7 +310,7 @@ def build_problem(
     effects = _trigger_effects(domain, hints.trigger)
     initial = _initial_state(domain, waypoints.start, start_state, effects)
     forbidden = set(forbidden_rejoin)
-    return TraceProblem(
+    problem = TraceProblem(
         domain=domain,
         world=world,
         penalties=penalties,
@@ -316,6 +328,7 @@ def build_problem(
         speech=speech,
         loop_effects=effects,
     )
+    return constrain(problem, hints.constraints if constraints is None else constraints, been_at)
 
 
 def _check_hints(domain: Domain, commands: tuple[CommandHint, ...]) -> None:

@@ -86,8 +86,8 @@ def _safety_lines(report: VerificationReport, source: str, domain: Domain) -> li
     return lines
 
 
-def _property_lines(n: int, r: PropertyResult, source: str, domain: Domain) -> list[str]:
-    cx, text = r.counterexample, shown(r.property.text)
+def _property_lines(n: int, r: PropertyResult, source: str, domain: Domain, origin: str = "") -> list[str]:
+    cx, text = r.counterexample, shown(r.property.text + (f" ({origin})" if origin else ""))
     if cx is None:
         return [f"property {n}: {text}: holds"]
     return [f"property {n}: {text}: FAILS",
@@ -105,7 +105,7 @@ def render_report(report: VerificationReport, source: str, *, regions_checked: b
     lines += _structure_lines(report, regions_checked)
     lines += _safety_lines(report, source, domain)
     for n, r in enumerate(report.properties, 1):
-        lines += _property_lines(n, r, source, domain)
+        lines += _property_lines(n, r, source, domain, report.origin(n - 1))
     failing = sum(not r.holds for r in report.properties)
     verdict = "ok" if report.ok else "FAILS"
     if report.properties:

@@ -2,7 +2,9 @@
 
 The checks are those of ``docs/verify.md`` ("Checks"): structure (:mod:`tabula.verify.structure`),
 precondition safety (:mod:`tabula.verify.safety`) and temporal properties (:mod:`tabula.verify.ltl`),
-all over one configuration graph (:mod:`tabula.verify.configs`).
+all over one configuration graph (:mod:`tabula.verify.configs`). Besides the properties it is given, a program
+is checked by default against the spoken constraints it carries and the regions the world marks ``avoid``
+(:func:`default_properties`; ``docs/verify.md``, "Spoken constraints and avoid regions").
 """
 
 from __future__ import annotations
@@ -10,16 +12,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Iterable, Mapping, Sequence
 
-from tabula.model import Domain, World
+from tabula.model import Constraint, Domain, Hole, Speech, World
 from tabula.model.program import Program
 from tabula.program.simulate import StepGraph
 from tabula.verify.configs import ConfigGraph
-from tabula.verify.ltl import Property, PropertyResult, check_property, known_names, parse_property
+from tabula.verify.ltl import (
+    Always, And, Atom, Eventually, Formula, Not, Or, Property, PropertyResult, Until, check_property, known_names,
+    parse_property,
+)
 from tabula.verify.ltl.parser import known_events
 from tabula.verify.safety import SafetyResult, check_safety
 from tabula.verify.structure import Finding, check_structure
 
-__all__ = ["VerificationReport", "verify_program", "parse_properties"]
+__all__ = ["VerificationReport", "verify_program", "parse_properties", "constraint_property", "default_properties"]
 
 
 @dataclass(frozen=True)
@@ -32,6 +37,13 @@ class VerificationReport:
     safety: SafetyResult
     properties: tuple[PropertyResult, ...]
     configs: ConfigGraph
+    origins: tuple[str, ...] = ()
+    """Where each property came from, by position: the words of a spoken constraint, or the avoid region ("" or
+    missing: a property the caller gave)."""
+
+    def origin(self, n: int) -> str:
+        """Where property ``n`` (0-based) came from ("" for one the caller gave)."""
+        return self.origins[n] if n < len(self.origins) else ""
 
     @property
     def errors(self) -> tuple[Finding, ...]:
@@ -63,8 +75,9 @@ class VerificationReport:
             "safety": {"ok": self.safety.ok, "violations": [v.as_json(graph) for v in self.safety.violations]},
             "properties": [
                 {"property": r.property.text, "holds": r.holds,
+                 **({"from": self.origin(n)} if self.origin(n) else {}),
                  **({"counterexample": r.counterexample.as_json(graph)} if r.counterexample else {})}
-                for r in self.properties
+                for n, r in enumerate(self.properties)
             ],
             **({"spin": dict(spin)} if spin is not None else {}),
         }
@@ -77,6 +90,59 @@ def parse_properties(texts: Iterable[str | Property], program: Program, domain: 
     return tuple(t if isinstance(t, Property) else parse_property(t, domain, names, events) for t in texts)
 
 
+def _at(place: str) -> Atom:
+    return Atom("at", place, text=f"at({place})")
+
+
+def _never(f: Formula) -> Formula:
+    return Always(Not(f))
+
+
+def _each(formulas: Sequence[Formula]) -> Formula:
+    """``f1 & f2 & ...``, left-associated as the parser reads it."""
+    out = formulas[0]
+    for f in formulas[1:]:
+        out = And(out, f)
+    return out
+
+
+def _action_atom(c: Constraint) -> Atom:
+    """A forbid constraint's action as an atom: holes match anything, speech compares without case or spacing."""
+    call = c.action  # a forbid constraint always names one (Constraint validates it)
+    args = tuple(None if isinstance(a, Hole) else Speech(text=a.text) if isinstance(a, Speech) else a
+                 for a in call.args)  # type: ignore[union-attr]
+    text = c.property.removeprefix("always !")
+    return Atom("action", call.action, args or None, text=text)  # type: ignore[union-attr]
+
+
+def constraint_property(c: Constraint) -> Property:
+    """A spoken constraint as a property: its text is :attr:`Constraint.property`, its formula is built from the
+    constraint itself (so any place name works, even one the property syntax could not spell)."""
+    if c.kind == "avoid":
+        formula = _each([_never(_at(p)) for p in c.places])
+    elif c.kind == "order":
+        first, then = c.places
+        formula = Or(Until(Not(_at(then)), _at(first)), _never(_at(then)))
+    elif c.kind == "forbid":
+        formula = _never(_action_atom(c))
+    else:
+        formula = _each([Always(Eventually(_at(p))) for p in c.places])
+    return Property(c.property, formula)
+
+
+def default_properties(program: Program, world: World | None) -> tuple[tuple[Property, str], ...]:
+    """What ``tabula verify`` checks by default, with where each came from: every spoken constraint the program
+    carries, then ``always !at(region)`` for each region the world marks avoid (one property per text)."""
+    found: dict[str, tuple[Property, list[str]]] = {}
+    for c in program.constraints:
+        prop = constraint_property(c)
+        found.setdefault(prop.text, (prop, []))[1].append(f"said: {c.text!r}")
+    for region in (r.name for r in (world.regions if world is not None else ()) if r.avoid):
+        prop = Property(f"always !at({region})", _never(_at(region)))
+        found.setdefault(prop.text, (prop, []))[1].append(f"the world marks {region} avoid")
+    return tuple((prop, "; ".join(origins)) for prop, origins in found.values())
+
+
 def verify_program(
     program: Program,
     domain: Domain,
@@ -85,17 +151,22 @@ def verify_program(
     world: World | None = None,
     waypoints: Mapping[int, Sequence[str]] | None = None,
     worlds: Mapping[int, World] | None = None,
+    constraints: bool = True,
 ) -> VerificationReport:
-    """Check the structure, precondition safety and ``properties`` of a program.
+    """Check the structure, precondition safety and ``properties`` of a program, then (unless ``constraints`` is
+    False) its spoken constraints and the world's avoid regions (:func:`default_properties`).
 
     ``world`` gives inside-ness (``at(kitchen)`` holds in the cabinets; a sketched kitchen is matched by
     a visit of the cabinets); ``waypoints`` (recording index -> sketched regions) enables the regions check, in
     the world each recording saw when ``worlds`` gives it (:func:`tabula.verify.structure.check_structure`).
     """
     props = parse_properties(properties, program, domain, world)
+    defaults = default_properties(program, world) if constraints else ()
     steps = StepGraph(program, domain)
     configs = ConfigGraph(steps)
     findings = tuple(check_structure(program, waypoints, world, worlds))
     safety = check_safety(configs)
-    results = tuple(check_property(configs, p, world) for p in props)
-    return VerificationReport(program, findings, safety, results, configs)
+    checked = (*props, *(p for p, _ in defaults))
+    results = tuple(check_property(configs, p, world) for p in checked)
+    origins = ("",) * len(props) + tuple(origin for _, origin in defaults)
+    return VerificationReport(program, findings, safety, results, configs, origins)
