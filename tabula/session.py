@@ -323,14 +323,13 @@ class Session:
         if found is None:
             return
         if found.constraint is None:
-            why = "which the world marks avoid"
-        else:
-            c = found.constraint
-            who = draft.index if c in draft.hints.constraints else self._sayers.get(c)
-            said = "the utterance" if who == draft.index else f"recording {who}" if who is not None else "a recording"
-            why = f"but {said} says {c.text!r} ({c.property})"
-        raise SketchError(f"recordings[{draft.index}].sketch", found.region,
-                          f"{found.describe()}, {why}: the spoken and the sketched intent disagree")
+            raise SketchError(f"recordings[{draft.index}].sketch", found.region,
+                              f"{found.describe()}, which the world marks avoid (a no-go zone)")
+        c = found.constraint
+        who = draft.index if c in draft.hints.constraints else self._sayers.get(c)
+        said = "its utterance" if who == draft.index else f"recording {who}" if who is not None else "a recording"
+        raise SketchError(f"recordings[{draft.index}].sketch", found.region, f"{found.describe()}, but {said} says "
+                          f"{c.text!r} ({c.property}): the spoken and the sketched intent disagree")
 
     def _problem(self, draft: Outcome, program: Program | None, start: Mapping[str, object] | None, world: World,
                  been: Sequence[str], forbidden: frozenset[str], constraints: Sequence[Constraint]) -> TraceProblem:
@@ -363,9 +362,10 @@ class Session:
         return replace(outcome, result=result.model_copy(update={"reason": f"{result.reason}; {what} out every trace"}))
 
     def _fold_safely(self, draft: Outcome) -> Outcome:
-        """Solve and fold ``draft``'s recording; a rejoin or return that makes the program wrong (structure or
-        precondition safety) is ruled out and the recording solved (or only folded) again, until the program is
-        right, no admissible trace is left, or nothing is left to rule out (infeasible: no safe program)."""
+        """Solve and fold ``draft``'s recording; a rejoin or return that makes the program wrong (structure,
+        precondition safety or a safety constraint) is ruled out and the recording solved (or only folded) again,
+        until the program is right, no admissible trace is left, or nothing is left to rule out (infeasible: no
+        safe program). A sketch that goes against a constraint raises first."""
         from tabula.assembly import been_at, program_problem
         from tabula.program.fold import attach
 
