@@ -130,6 +130,17 @@ def test_a_world_avoid_region_is_excluded_like_a_spoken_avoid():
     assert AStarBackend().solve(p).status is Status.infeasible
 
 
+def test_an_item_in_hand_is_not_where_the_world_last_had_it():
+    """When you receive the groceries, put them in the cabinets; don't go into the garage (where the car held them)."""
+    h = Hints(clauses=(Clause(text="", kind="event", trigger=ActionCall(action="when_receive", args=("groceries",))),
+                       Clause(text="", kind="command", commands=(command("put", "groceries", "cabinets"),))))
+    p = problem(["home base", "kitchen"], h, [avoid("garage")])
+    assert GroundAction(action="put", args=("groceries", "cabinets")) in p.by_action
+    assert GroundAction(action="grab", args=("groceries",)) not in p.by_action
+    r = _agree(p)
+    assert str(r.trace) == "moveTo(cabinets) put(groceries, cabinets)"
+
+
 def test_the_hints_own_constraints_are_the_default():
     said = Hints(clauses=(Clause(text="", kind="command", constraints=(avoid("toy"),)),))
     assert "toy" not in build_problem(HOME, WORLD, waypoints_from_regions(["home base", "bedroom"]), said).move_targets
@@ -192,6 +203,7 @@ def _agree(p, astar=None):
     assert results["cpsat"].trace == results["z3"].trace
     assert len({r.cost for r in results.values()}) == 1
     avoided = [q for c in p.constraints if c.kind == "avoid" for q in c.places]
+    avoided += [r.name for r in p.world.regions if r.avoid]
     for name, r in results.items():
         if r.trace is None:
             assert r.reason, name
@@ -236,8 +248,9 @@ def constrained_problems(draw, max_waypoints: int = 3):
     rooms = draw(st.lists(st.sampled_from(ROOMS), min_size=2, max_size=3, unique=True))
     placed = draw(st.lists(st.sampled_from(("toy", "chest", "cabinets", "groceries")), max_size=3, unique=True))
     where = {o: draw(st.sampled_from(rooms)) for o in placed}
-    world = World(regions=(Region(name="home base"), *(Region(name=r, objects=tuple(WorldObject(name=o) for o in placed
-                                                                                     if where[o] == r)) for r in rooms)))
+    marked = draw(st.lists(st.sampled_from(rooms), max_size=1))  # a region the world marks avoid
+    world = World(regions=(Region(name="home base"), *(Region(name=r, avoid=r in marked, objects=tuple(
+        WorldObject(name=o) for o in placed if where[o] == r)) for r in rooms)))
     sketch = draw(st.lists(st.sampled_from(rooms), min_size=1, max_size=max_waypoints))
     chosen = draw(st.lists(st.sampled_from(SMALL_HINTS), max_size=1))
     said = draw(st.lists(st.one_of(
@@ -502,6 +515,17 @@ def test_constraints_are_program_wide_and_removing_the_recording_that_said_one_d
     session.remove_recording(1)
     assert session.constraints == () and session.program.constraints == ()
     assert "grab(toy)" in str(session.outcomes[0].result.trace)
+
+
+def test_a_branch_that_makes_the_program_keep_a_patrol_lifts_the_refusal():
+    data = case_json("patrol_loop")
+    data["recordings"][0]["sketch"] = ["home base", "hallway", "kitchen"]
+    from tabula.model.load import parse_case
+
+    session = Session.from_case(parse_case(data, name="x"))
+    assert session.failed.index == 0 and session.failed.liveness and session.program is None
+    session.add_recording(Recording(utterance="Go to the hallway.", sketch=_sketch("kitchen", "hallway")))
+    assert session.failed is None and session.program.recordings[1].rejoins == "r0v0"
 
 
 def test_a_sketch_conflict_leaves_the_session_as_it_was():

@@ -8,7 +8,7 @@ got wrong shows up here as a violation.
 
 from __future__ import annotations
 
-from tabula.model import Constraint, GroundAction, Hole, Speech, Trace
+from tabula.model import Constraint, GroundAction, Hole, ParamRef, Speech, Trace
 from tabula.synthesis.problem import TraceProblem
 
 __all__ = ["constraint_violations"]
@@ -24,14 +24,17 @@ def _said(c: Constraint) -> str:
 
 
 def _places_touched(problem: TraceProblem, action: GroundAction) -> list[str]:
-    """Where an action is: a move's target; the physical (non-abstract) entity arguments of any other action."""
+    """Where an action is: a move's target; the physical (non-abstract) entity arguments of any other action,
+    except the one its precondition says is in hand."""
     domain = problem.domain
     if action.action == domain.move_action:
         return [a for a in action.args if isinstance(a, str)]
     schema = domain.actions_by_name.get(action.action)
     if schema is None:
         return []
-    return [a for p, a in zip(schema.params, action.args) if isinstance(a, str) and not domain.is_abstract(p.category)]
+    held = schema.preconditions.get(domain.carry_variable)
+    return [a for p, a in zip(schema.params, action.args) if isinstance(a, str) and not domain.is_abstract(p.category)
+            and not (isinstance(held, ParamRef) and held.param == p.name)]
 
 
 def _is_forbidden(c: Constraint, action: GroundAction) -> bool:

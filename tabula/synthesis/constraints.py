@@ -5,7 +5,7 @@ problem's own data — the candidates, their preconditions and postconditions, o
 order constraint, the move and rejoin targets — so every backend enforces it without knowing it exists:
 
 * ``avoid`` (and an avoid region): no move into the place or anywhere inside it, and no other action with a
-  physical argument there (grabbing the spill means being at the spill);
+  physical argument there (grabbing the spill means being at the spill), except an item it needs in hand;
 * ``forbid``: no candidate that is the forbidden action (its holes match any argument);
 * ``order`` (never at ``b`` before having been at ``a``): a boolean "been at a" that moves into ``a`` set and
   moves into ``b`` (not also into ``a``) require.
@@ -79,11 +79,19 @@ def order_pairs(constraints: Iterable[Constraint]) -> tuple[tuple[str, str], ...
     return tuple(dict.fromkeys(pairs))
 
 
+def _touched(problem: TraceProblem, g: Grounded) -> tuple[str, ...]:
+    """Where a candidate is: a move's target; another action's physical arguments, except one it needs in hand
+    (``put``'s item is carried, wherever the world last had it)."""
+    if g.is_move:
+        return tuple(a for a in g.action.args if isinstance(a, str))
+    carried = {value for i, value in g.pre if i == problem.carry_index}
+    return tuple(a for a in g.physical_args if a not in carried)
+
+
 def _excluded(problem: TraceProblem, g: Grounded, places: tuple[str, ...], forbidden: tuple[Constraint, ...]) -> bool:
-    """A candidate no trace may hold: it enters (or, not a move, takes as a physical argument) an avoided
-    place, or it is a forbidden action."""
-    touched = (g.action.args[0],) if g.is_move else g.physical_args
-    if any(within(problem.world, a, p) for a in touched if isinstance(a, str) for p in places):
+    """A candidate no trace may hold: it is at an avoided place (:func:`_touched`), or a forbidden action."""
+    touched = _touched(problem, g)
+    if any(within(problem.world, a, p) for a in touched for p in places):
         return True
     return any(forbids(c, g.action) for c in forbidden)
 
