@@ -8,6 +8,14 @@ elsewhere). The API is documented in docs/studio.md.
 
 from __future__ import annotations
 
-from tabula.studio.app import ENDPOINTS, LOOPBACK_HOSTS, create_app, from_environment
-
 __all__ = ["create_app", "from_environment", "ENDPOINTS", "LOOPBACK_HOSTS"]
+
+
+def __getattr__(name: str):
+    """The app's names, imported on first use: the CLI loads ``tabula.studio.command`` for every command, and
+    a cold ``tabula synthesize`` should not pay for Starlette and the workbench."""
+    if name in __all__:
+        from tabula.studio import app
+
+        return getattr(app, name)
+    raise AttributeError(f"module 'tabula.studio' has no attribute {name!r}")

@@ -43,6 +43,11 @@ the first answer at most."""
 
 BEAM_FLOOR = 0.25
 
+BEAM_WIDTHS = (1, 4, 16)
+"""The first answer's beams, widest last, each run while the budget lasts and the best so far is above the
+lower bound (measured on the ladder: greedy is 1-3 above the optimum on open sketches with two or three
+commands, width 16 optimal on every rung within about 0.2 s)."""
+
 
 class SolverRun(Protocol):
     """One solver holding one :class:`Encoding` (a backend builds it for a bound ``N``).
@@ -137,9 +142,11 @@ class Driver:
         if self.exact_bound:
             self.lower = max(0, Bounds(tables).evaluate(Space(tables).root())[0])
         budget = max(BEAM_SHARE * self.time_limit, min(BEAM_FLOOR, 0.5 * self.time_limit))
-        found = first_answer(tables, self.started + budget, width=1, lower=self.lower)  # greedy first: cheap
-        if found is None or found[0] > self.lower:
-            found = _better(found, first_answer(tables, self.started + budget, lower=self.lower))
+        found = None
+        for width in BEAM_WIDTHS:  # greedy first: cheap; wider while it may still pay
+            found = _better(found, first_answer(tables, self.started + budget, width=width, lower=self.lower))
+            if found is not None and found[0] <= self.lower:
+                break
         if found is None:
             return None
         cost, built = found
