@@ -52,10 +52,11 @@ BLAME_NODES = 200_000
 """A* nodes for each re-solve that tells whether a spoken constraint is why a recording has no admissible trace."""
 
 
-def _parse_with_language(utterance: str, domain: Domain, world: World) -> Hints:
+def _parse_with_language(utterance: str, domain: Domain, world: World, previous: str | None = None) -> Hints:
+    """The language front end; a pronoun with no antecedent in ``utterance`` may point into ``previous``."""
     from tabula.language import parse_utterance
 
-    return parse_utterance(utterance, domain, world)
+    return parse_utterance(utterance, domain, world, previous)
 
 
 @dataclass(frozen=True)
@@ -257,7 +258,7 @@ class Session:
             for c in o.hints.constraints:
                 said.setdefault(c, o.index)
         for index in range(len(self._outcomes), len(self._recordings)):
-            for c in self.hint_source(self._recordings[index].utterance, self.domain, self.world).constraints:
+            for c in self._hints(index, self.world).constraints:
                 said.setdefault(c, index)
         self._sayers = {**said, **{c: i for c, i in self._sayers.items() if c not in said}}
         return tuple(said)
@@ -276,6 +277,14 @@ class Session:
             self._outcomes[-1] = replace(last, result=_infeasible(last.result, why), program=None,
                                          world_after=last.world_before, unsafe=why, liveness=why)
 
+    def _hints(self, index: int, world: World) -> Hints:
+        """Recording ``index``'s hints; the default language front end also reads the previous recording's
+        utterance, so that a pronoun may point into it (docs/language.md, "Pronouns")."""
+        text = self._recordings[index].utterance
+        if self.hint_source is _parse_with_language and index > 0:
+            return _parse_with_language(text, self.domain, world, self._recordings[index - 1].utterance)
+        return self.hint_source(text, self.domain, world)
+
     def _waypoints(self, index: int, recording: Recording, world: World) -> Waypoints:
         sketch = recording.sketch
         if isinstance(sketch, PolylineSketch):
@@ -290,7 +299,7 @@ class Session:
         None when it says a constraint the set in use lacks (every recording is then synthesized again)."""
         recording = self._recordings[index]
         world = self.world
-        hints = self.hint_source(recording.utterance, self.domain, world)
+        hints = self._hints(index, world)
         if not set(hints.constraints) <= set(self._constraints):
             return None
         waypoints = self._waypoints(index, recording, world)

@@ -118,7 +118,7 @@ def test_an_unsafe_rejoin_is_ruled_out_and_the_branch_ends_in_a_new_state(run_cl
     assert branch.problem.initial_state[2] == "visitor badge", "the branch starts with the badge in hand"
 
 
-def _whenever_grab(utterance, domain, world):
+def _whenever_grab(utterance, domain, world, previous=None):
     clauses = (Clause(text="whenever someone approaches", kind="event", trigger=ActionCall(action="when_approach"),
                       opener="whenever"),
                Clause(text="grab the toy", kind="command",
@@ -194,11 +194,11 @@ def test_the_groceries_example_waits_for_the_next_arrival(run_cli):
 # ---------------------------------------------------------------- branch scope
 
 
-def openers(utterance, domain, world):
+def openers(utterance, domain, world, previous=None):
     """The language front end, with ``Clause.opener`` set from each event clause's first word."""
     from tabula.language import parse_utterance
 
-    hints = parse_utterance(utterance, domain, world)
+    hints = parse_utterance(utterance, domain, world, previous)
     clauses = tuple(c.model_copy(update={"opener": c.text.split()[0].lower()}) if c.kind == "event" else c
                     for c in hints.clauses)
     return hints.model_copy(update={"clauses": clauses})

@@ -17,6 +17,7 @@ from conftest import REPO
 from tabula.language import Parser
 from tabula.language.parser import MAX_UTTERANCE_CHARS, MAX_UTTERANCE_WORDS
 from tabula.model.load import load_case, load_domain
+from tabula.model import Hole
 from tabula.verify import parse_property
 
 WORLDS = REPO / "tests" / "language" / "worlds"
@@ -339,3 +340,38 @@ def test_an_utterance_past_the_limits_is_refused_with_one_line(run_cli, text, me
 def test_the_longest_utterance_allowed_still_parses():
     text = ("go to the kitchen and " * (MAX_UTTERANCE_WORDS // 5))[:MAX_UTTERANCE_CHARS]
     assert len(Parser(load_domain("home")).parse(text).commands) == MAX_UTTERANCE_WORDS // 5
+
+
+# ---------------------------------------------------------------- pronouns into the previous recording
+
+
+@pytest.mark.parametrize("utterance, previous, expected", [
+    ("put them in the cabinets", "when I arrive, grab the groceries", ["put(groceries, cabinets)"]),
+    ("put them in the cabinets", None, ["put(_, cabinets)"]),
+    ("put them in the cabinets", "pick up the toy and the groceries", ["put(_, cabinets)"]),  # two agree: a hole
+    ("put it in the chest", "pick up the toy and the groceries", ["put(toy, chest)"]),  # "it" is singular
+    # the utterance's own candidates come first, even when they are ambiguous
+    ("pick up the toy and the groceries and put them in the chest", "grab the groceries",
+     ["grab(toy)", "grab(groceries)", "put(_, chest)"]),
+])
+def test_a_pronoun_may_point_into_the_previous_recording(run_cli, utterance, previous, expected):
+    extra = ("--after", previous) if previous else ()
+    result = run_cli("parse", utterance, "--case", WORLDS / "home.json", "--format", "json", *extra)
+    assert result.code == 0, result.err
+    (clause,) = json.loads("\n".join(result.out))["clauses"]
+    assert calls(clause) == expected
+
+
+def test_a_session_reads_the_previous_recording_for_pronouns(tmp_path):
+    from tabula.model.load import load_case
+    from tabula.session import Session
+
+    case = json.loads((WORLDS / "home.json").read_text(encoding="utf-8"))
+    case["recordings"] = [{"utterance": "Put the groceries in the cabinets.", "sketch": ["home base", "garage", "kitchen"]},
+                          {"utterance": "When I arrive, bring them to the chest.", "sketch": ["home base", "living room"]}]
+    (tmp_path / "case.json").write_text(json.dumps(case), encoding="utf-8")
+    session = Session.from_case(load_case(tmp_path / "case.json"))
+    assert session.outcomes[1].hints.commands[0].alternatives[0].args == ("groceries", "chest")
+    assert "put(groceries, chest)" in str(session.outcomes[1].result.trace)
+    session.remove_recording(0)  # now nothing before it names what "them" is: a hole again
+    assert session.outcomes[0].hints.commands[0].alternatives[0].args[0] == Hole(category="grabbable")

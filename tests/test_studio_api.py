@@ -196,10 +196,22 @@ def test_parse_gives_the_hints_of_tabula_parse(client, run_cli):
     assert only_domain == json.loads("\n".join(cli.out))
 
 
+def test_parse_reads_the_previous_recording_for_pronouns(client, run_cli):
+    body = {"utterance": "Put them in the cabinets.", "domain": "home", "previous": "Grab the groceries."}
+    hints = client.post("/api/parse", json=body).json()["hints"]
+    assert hints["clauses"][0]["commands"][0]["alternatives"][0]["args"] == {"item": "groceries", "place": "cabinets"}
+    cli = run_cli("parse", body["utterance"], "--format", "json", "--domain", "home", "--after", body["previous"])
+    assert hints == json.loads("\n".join(cli.out))
+    alone = client.post("/api/parse", json={**body, "previous": ""}).json()["hints"]
+    assert alone["clauses"][0]["commands"][0]["alternatives"][0]["args"]["item"] is None
+
+
 @pytest.mark.parametrize("body, status, start", [
     ({}, 422, "utterance: missing"),
     ({"utterance": 3}, 422, "utterance: missing or not a string"),
     ({"utterance": "x" * 2001}, 422, "utterance: too long"),
+    ({"utterance": "hi", "previous": 3}, 422, "previous: missing or not a string"),
+    ({"utterance": "hi", "previous": "x" * 2001}, 422, "previous: too long"),
     ({"utterance": "hi", "domain": "moon"}, 422, "domain: unknown domain"),
     ({"utterance": "hi", "colour": "red"}, 422, "colour: unknown field"),
     ({"utterance": "hi", "case": {"format": "tabula-case/1", "domain": "home", "world": {"regions": [{"name": ""}]}}},

@@ -10,11 +10,13 @@ from tabula.model.hints import Clause, Hints
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """UTTERANCE [--domain NAME] [--case CASE] [--format text|json] [--no-wordnet]."""
+    """UTTERANCE [--domain NAME] [--case CASE] [--format text|json] [--no-wordnet] [--after PREVIOUS]."""
     parser.add_argument("utterance", help="what the person said, e.g. 'put the toys in the chest'")
     parser.add_argument("--domain", help="domain name or domain file (default: the case's domain, else home)")
     parser.add_argument("--case", help="case file whose world (and domain) to use")
     parser.add_argument("--format", choices=("text", "json"), default="text", help="output format (default: text)")
+    parser.add_argument("--after", metavar="PREVIOUS",
+                        help="the previous recording's utterance: a pronoun with no antecedent may point into it")
     parser.add_argument(
         "--no-wordnet", action="store_true", help="match verbs by the domain's lemma lists only (no WordNet)"
     )
@@ -31,7 +33,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         domain = case.domain if case is not None else load_domain("home")
     world = case.world if case is not None else None
-    hints = Parser(domain, world, use_wordnet=not args.no_wordnet).parse(args.utterance)
+    hints = Parser(domain, world, use_wordnet=not args.no_wordnet).parse(args.utterance, args.after)
     print(render_json(hints, domain) if args.format == "json" else render_text(hints), end="")
     return 0
 

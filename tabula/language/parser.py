@@ -22,7 +22,7 @@ from tabula.language.entities import EntityIndex, EntityMatch
 from tabula.language.filling import best_filled
 from tabula.language.lexicon import Lexicon
 from tabula.language.order import Draft, order_constraints
-from tabula.language.pronouns import Discourse, Pronouns
+from tabula.language.pronouns import Discourse, Mention, Pronouns
 from tabula.language.reading import VerbContext, VerbReader
 from tabula.language.tokens import Token, sentences, tokenize
 from tabula.language.unused import Suggester, unused_words
@@ -67,21 +67,35 @@ class Parser:
         self._suggest = Suggester(self._entities.named, lemmas, self._entities.key)
         self._place = domain.action(domain.move_action).params[0].category
 
-    def parse(self, text: str) -> Hints:
-        """The hints of one utterance: its clauses in order ("" has none); InputError past the length limits."""
+    def parse(self, text: str, previous: str | None = None) -> Hints:
+        """The hints of one utterance: its clauses in order ("" has none); InputError past the length limits.
+        ``previous`` is the utterance of the recording before it: a pronoun with no antecedent in ``text`` may
+        point into it (docs/language.md, "Pronouns")."""
+        discourse = Discourse(earlier=self.mentions(previous) if previous else ())
+        clauses: list[Clause] = []
+        for n, reader, parts, spoken in self._sentences(text, discourse):
+            drafts = [self._draft(reader, part, n, discourse, spoken) for part in parts]
+            clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
+        return Hints(clauses=tuple(clauses))
+
+    def mentions(self, text: str) -> tuple[Mention, ...]:
+        """The entities ``text`` names outside speech, in order: what a later pronoun may point to."""
+        discourse = Discourse()
+        for _ in self._sentences(text, discourse):
+            pass
+        return tuple(discourse.mentions)
+
+    def _sentences(self, text: str, discourse: Discourse):
+        """Each sentence of ``text`` read (number, reader, parts, speech tokens), its mentions added to ``discourse``."""
         _check_length(text)
         tokens = tokenize(text)
         _check_length(text, tokens)
-        discourse = Discourse()
-        clauses: list[Clause] = []
         for n, sentence in enumerate(sentences(tokens)):
             reader = SentenceReader(text, sentence, self._entities.find(sentence), self._lexicon)
             parts = reader.parts()
             spoken = _spoken(parts)
             discourse.add(n, [e for e in reader.entities if e.start not in spoken], [reader.word(i) for i in range(len(sentence))])
-            drafts = [self._draft(reader, part, n, discourse, spoken) for part in parts]
-            clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
-        return Hints(clauses=tuple(clauses))
+            yield n, reader, parts, spoken
 
     # ------------------------------------------------------------ drafts
 
@@ -215,6 +229,6 @@ def _wordnet_loader():
     return lambda: wordnet.load_wordnet()
 
 
-def parse_utterance(text: str, domain: Domain, world: World | None = None) -> Hints:
-    """Parse one utterance for ``domain`` (and ``world``, whose names count as entities)."""
-    return Parser(domain, world).parse(text)
+def parse_utterance(text: str, domain: Domain, world: World | None = None, previous: str | None = None) -> Hints:
+    """Parse one utterance for ``domain`` (and ``world``, whose names count as entities), after ``previous``."""
+    return Parser(domain, world).parse(text, previous)

@@ -4,8 +4,9 @@
 earlier in the utterance agrees: its catalog categories include the category of the parameter the
 pronoun fills, and *it* takes a singular non-person ("the toy", not "the toys" or "the visitor"),
 *her* / *him* an entity of category ``person``, *them* any. Otherwise the argument stays a hole.
-Entities inside speech and the subjects of event clauses count as mentions too; the previous
-recording does not (each utterance is parsed alone).
+Entities inside speech do not count; the subjects of event clauses do. A pronoun no entity of its own
+utterance agrees with may point into the previous recording's utterance (``Discourse.earlier``), again
+when exactly one entity there agrees.
 """
 
 from __future__ import annotations
@@ -34,6 +35,8 @@ class Discourse:
 
     mentions: list[Mention] = field(default_factory=list)
     last_calls: tuple = ()
+    earlier: tuple[Mention, ...] = ()
+    """The mentions of the previous recording's utterance: looked at only when this one has no antecedent."""
 
     def add(self, sentence: int, entities: list[EntityMatch], words: list[str | None]) -> None:
         """Record the entities of one sentence; ``words`` are its normalised tokens (plural test)."""
@@ -73,14 +76,22 @@ class Pronouns:
     def _antecedent(self, index: int, word: str, category: str) -> Mention | None:
         """The one earlier mention agreeing with ``word`` and of ``category``, or None."""
         agreement = PRONOUN_AGREEMENT[word]
-        names: dict[str, Mention] = {}
-        for m in self._discourse.before(self._sentence, index):
-            if category not in m.categories:
-                continue
-            person = "person" in m.categories
-            if agreement == "person" and not person:
-                continue
-            if agreement == "thing" and (person or m.plural):
-                continue
-            names.setdefault(m.name, m)
+        names = _agreeing(self._discourse.before(self._sentence, index), agreement, category)
+        if not names:
+            names = _agreeing(self._discourse.earlier, agreement, category)
         return next(iter(names.values())) if len(names) == 1 else None
+
+
+def _agreeing(mentions, agreement: str, category: str) -> dict[str, Mention]:
+    """The mentions (by name, first first) of ``category`` that a pronoun of ``agreement`` may point to."""
+    names: dict[str, Mention] = {}
+    for m in mentions:
+        if category not in m.categories:
+            continue
+        person = "person" in m.categories
+        if agreement == "person" and not person:
+            continue
+        if agreement == "thing" and (person or m.plural):
+            continue
+        names.setdefault(m.name, m)
+    return names

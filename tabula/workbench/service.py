@@ -119,21 +119,29 @@ def example_data(name: str) -> Any:
 
 
 def parse(store: Store, data: Any) -> dict[str, Any]:
-    """``{"utterance", "case"?, "domain"?}`` -> the hints (``tabula parse --format json``), with the
-    case's world (its recordings may be missing) or only a domain (default ``home``)."""
+    """``{"utterance", "case"?, "domain"?, "previous"?}`` -> the hints (``tabula parse --format json``), with the
+    case's world (its recordings may be missing) or only a domain (default ``home``); ``previous`` is the
+    utterance of the recording before (``tabula parse --after``)."""
     from tabula.language import parse_utterance
 
-    data = _object(data, "body", {"utterance", "case", "domain"})
-    utterance = data.get("utterance")
-    if not isinstance(utterance, str):
-        raise InputError("utterance", utterance, "missing or not a string")
-    if len(utterance) > MAX_UTTERANCE:
-        raise InputError("utterance", len(utterance), f"too long: at most {MAX_UTTERANCE} characters")
+    data = _object(data, "body", {"utterance", "case", "domain", "previous"})
+    utterance = _utterance(data, "utterance")
+    previous = _utterance(data, "previous") if "previous" in data else None
     if "case" in data:
         domain, world = read_world(data["case"], store)
     else:
         domain, world = store.domain(data.get("domain", "home")), None
-    return {"hints": parse_utterance(utterance, domain, world).as_json(domain)}
+    return {"hints": parse_utterance(utterance, domain, world, previous).as_json(domain)}
+
+
+def _utterance(data: dict[str, Any], field: str) -> str:
+    """``data[field]``, a string of at most :data:`MAX_UTTERANCE` characters."""
+    text = data.get(field)
+    if not isinstance(text, str):
+        raise InputError(field, text, "missing or not a string")
+    if len(text) > MAX_UTTERANCE:
+        raise InputError(field, len(text), f"too long: at most {MAX_UTTERANCE} characters")
+    return text
 
 
 def synthesize(pool: SessionPool, data: Any, opts: Settings) -> dict[str, Any]:

@@ -330,7 +330,10 @@ class App {
     const seq = ++this.seq.parse;
     if (!rec || !rec.utterance.trim()) { renderParse($("parse"), null); return; }
     try {
-      const answer = await post("/api/parse", {utterance: rec.utterance, case: toCaseJSON(this.case, false)});
+      const body = {utterance: rec.utterance, case: toCaseJSON(this.case, false)};
+      const before = this.case.recordings[this.selectedRecording - 1];
+      if (before && before.utterance.trim()) body.previous = before.utterance;  // pronouns may point into it
+      const answer = await post("/api/parse", body);
       if (seq !== this.seq.parse) return;
       this.hints = answer.hints;
       renderParse($("parse"), answer.hints);
