@@ -230,6 +230,16 @@ def test_every_event_clause_names_its_opener(run_cli, utterance, opener):
     assert all("opener" not in c for c in clauses if c["kind"] == "command")
 
 
+def test_an_unless_condition_with_no_event_is_reported_and_never_visited(run_cli, synthesize):
+    clauses = parsed(run_cli, "home", "Go to the kitchen unless someone is in the garage")
+    assert clauses[1]["opener"] == "unless" and not clauses[1].get("detached")
+    assert [w["word"] for w in clauses[1]["unused"]] == ["unless", "garage"]
+    result = synthesize("home", "Go to the kitchen unless someone is in the garage", ["home base", "kitchen"])
+    steps = [line for line in result.out if line.startswith("  ")]
+    assert result.code == 0 and steps and not any("garage" in line for line in steps), result.out
+    assert any("'garage' is in an 'unless' condition" in line for line in result.err), result.err
+
+
 def test_until_and_unless_are_never_the_branch_condition():
     parser = Parser(load_domain("home"))
     hints = parser.parse("patrol the hallway until I say stop")

@@ -168,14 +168,25 @@ class Parser:
                 covered |= {verb.particle_index} - {None}  # type: ignore[operator]
         if part.kind == "event" and draft.trigger is None:
             reported += _unused_condition(reader, part, draft, reported)
+        unread = _unread_unless(part, draft, used)
+        reported += unread
         moving = {v.index for v, r in zip(part.verbs, draft.readings)
                   if any(a.action == self.domain.move_action for h in r.commands for a in h.alternatives)}
         unused = unused_words(reader, part, covered, heads, reported, self._suggest, moving)
-        detached = tuple(dict.fromkeys(e.name for e in draft.entities if e not in used))
+        detached = () if unread else tuple(dict.fromkeys(e.name for e in draft.entities if e not in used))
         constraints = tuple(dict.fromkeys(c for r in draft.readings for c in r.constraints)) + draft.constraints
         return Clause(text=draft.text, kind=part.kind, commands=tuple(h for r in draft.readings for h in r.commands),
                       detached=detached, trigger=draft.trigger, opener=part.opener, constraints=constraints,
                       unused=unused)
+
+
+def _unread_unless(part: Part, draft: Draft, used: set[EntityMatch]) -> list[tuple[int, UnusedWord]]:
+    """The entities of an "unless" clause that names no event: reported, never detached — visiting what a
+    negated condition names would do the opposite of what was said ("unless someone is in the garage")."""
+    if part.kind != "event" or draft.trigger is not None or part.opener != "unless":
+        return []
+    return [(e.start, UnusedWord(word=e.name, kind="object", reason="is in an 'unless' condition the robot cannot "
+                                 "check, so it is not visited")) for e in draft.entities if e not in used]
 
 
 def _unused_condition(reader: SentenceReader, part: Part, draft: Draft,
