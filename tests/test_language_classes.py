@@ -230,6 +230,16 @@ def test_every_event_clause_names_its_opener(run_cli, utterance, opener):
     assert all("opener" not in c for c in clauses if c["kind"] == "command")
 
 
+def test_a_greeting_before_an_escort_is_said_where_the_person_is(run_cli, synthesize):
+    utterance = "When a customer comes in, greet them and walk them to the bakery"
+    (_, clause) = parsed(run_cli, "store", utterance)
+    assert calls(clause) == ["moveTo(customer)", "say(Hello!)", "moveTo(bakery)"]
+    result = synthesize("store", utterance, ["charging station", "entrance", "bakery"])
+    assert result.code == 0, result.err
+    assert result.out[1:4] == ["  on approach: go to customer", '  1. at customer: say("Hello!")',
+                               "  2. at bakery: (nothing)"], result.out
+
+
 def test_an_unless_condition_with_no_event_is_reported_and_never_visited(run_cli, synthesize):
     clauses = parsed(run_cli, "home", "Go to the kitchen unless someone is in the garage")
     assert clauses[1]["opener"] == "unless" and not clauses[1].get("detached")

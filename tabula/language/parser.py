@@ -9,6 +9,7 @@ takes are detached; entities in speech or in an event's subject are not entities
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from bisect import bisect_left, bisect_right
 from typing import Sequence
@@ -23,7 +24,7 @@ from tabula.language.filling import best_filled
 from tabula.language.lexicon import Lexicon
 from tabula.language.order import Draft, order_constraints
 from tabula.language.pronouns import Discourse, Mention, Pronouns
-from tabula.language.reading import VerbContext, VerbReader
+from tabula.language.reading import Reading, VerbContext, VerbReader
 from tabula.language.tokens import Token, sentences, tokenize
 from tabula.language.unused import Suggester, unused_words
 from tabula.language.words import HEAR_VERBS, PRONOUN_AGREEMENT
@@ -115,7 +116,7 @@ class Parser:
             if reading.commands:
                 discourse.last_calls = reading.commands[-1].alternatives
             readings.append(reading)
-        return Draft(part, text, tuple(entities), readings=tuple(readings))
+        return Draft(part, text, tuple(entities), readings=_greet_where_escorted(readings))
 
     def _event(self, reader: SentenceReader, part: Part, text: str, spoken: set[int]) -> Draft:
         """An event clause: its trigger (if its verb names one and is not negated) and what it covers."""
@@ -178,6 +179,19 @@ class Parser:
         return Clause(text=draft.text, kind=part.kind, commands=tuple(h for r in draft.readings for h in r.commands),
                       detached=detached, trigger=draft.trigger, opener=part.opener, constraints=constraints,
                       unused=unused)
+
+
+def _greet_where_escorted(readings: Sequence[Reading]) -> tuple[Reading, ...]:
+    """A greeting right before an escort greets the person escorted, where they are: the escort's move to the
+    person comes first ("greet them and walk them to the bakery": moveTo(customer), say, moveTo(bakery)),
+    not a greeting said before the robot reaches them."""
+    out = list(readings)
+    for i in range(1, len(out)):
+        if out[i].rule == "escort" and out[i - 1].rule == "greeting" and len(out[i].commands) == 2:
+            to_person, rest = out[i].commands[0], out[i].commands[1:]
+            out[i - 1] = dataclasses.replace(out[i - 1], commands=(to_person, *out[i - 1].commands))
+            out[i] = dataclasses.replace(out[i], commands=rest)
+    return tuple(out)
 
 
 def _unread_unless(part: Part, draft: Draft, used: set[EntityMatch]) -> list[tuple[int, UnusedWord]]:
