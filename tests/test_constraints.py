@@ -406,8 +406,10 @@ def test_an_order_constraint_the_sketch_breaks_is_an_error(run_cli, write_case):
 
 def test_never_grab_the_toy_fills_the_hole_with_another_item(run_cli, write_case):
     path = CASES / "forbid_toy.json"
-    out = "\n".join(run_cli("synthesize", path).out)
-    assert "grab(toy)" not in out and "put(groceries_cold, chest)" in out
+    out = run_cli("synthesize", path).out
+    steps = "\n".join(line for line in out if not line.startswith("keeps: "))
+    assert "grab(toy)" not in steps and "put(groceries_cold, chest)" in steps
+    assert out[-1] == 'keeps: always !grab(toy) (said: "Never grab the toy")'  # the constraint is shown
     data = case_json("forbid_toy")
     data["recordings"][0]["utterance"] = "Put something in the chest."
     assert "put(toy, chest)" in "\n".join(run_cli("synthesize", write_case(data)).out), "the hole would take the toy"
@@ -450,8 +452,10 @@ def test_entering_a_world_avoid_region_fails_verification():
 
 def test_a_branch_constraint_binds_the_main_program(run_cli, write_case):
     path = CASES / "branch_constraint.json"
-    out = "\n".join(run_cli("synthesize", path).out)
-    assert "grab(toy)" not in out and "put(groceries_cold, chest)" in out
+    out = run_cli("synthesize", path).out
+    steps = "\n".join(line for line in out if not line.startswith("keeps: "))
+    assert "grab(toy)" not in steps and "put(groceries_cold, chest)" in steps
+    assert out[-1] == 'keeps: always !grab(toy) (said: "Never grab the toy")'  # the constraint is shown
     data = case_json("branch_constraint")
     data["recordings"][1]["sketch"] = ["bedroom", "hallway"]
     data["recordings"][1]["utterance"] = "When I say stop, go to the hallway."

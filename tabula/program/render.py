@@ -157,7 +157,7 @@ def state_actions(state: ProgramState) -> str:
 
 def render_text(program: Program) -> str:
     """A readable listing: per recording, its visits with actions (each step not said marked ``(inferred)`` or
-    ``(created)``, docs/program.md "Marks") and where each goes next."""
+    ``(created)``, docs/program.md "Marks") and where each goes next; then each spoken constraint it keeps."""
     lines: list[str] = []
     for part in program.recordings:
         lines.append(_heading(program, part))
@@ -173,4 +173,5 @@ def render_text(program: Program) -> str:
         for event in part.until:
             lines.append(f"  at any of these steps, on {describe_event(event)}: stop there")
         lines.append(_ending(program, part))
+    lines += [f"keeps: {shown(c.property)} (said: {shown(json.dumps(c.text))})" for c in program.constraints]
     return "\n".join(lines) + "\n"
