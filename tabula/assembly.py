@@ -23,7 +23,7 @@ from tabula.program.simulate import StepGraph
 from tabula.synthesis.constraints import within, world_avoid_regions
 from tabula.verify.configs import ConfigGraph
 from tabula.verify.ltl import Always, Atom, Counterexample, Eventually, Not, Property, check_property
-from tabula.verify.report import constraint_property
+from tabula.verify.report import constraint_property, patrol_formula
 from tabula.verify.safety import check_safety
 from tabula.verify.structure import check_structure
 
@@ -166,7 +166,8 @@ def liveness_breach(program: Program, domain: Domain, constraints: Sequence[Cons
     for c in (c for c in constraints if c.kind == "patrol"):
         for place in c.places:
             configs = configs or ConfigGraph(StepGraph(program, domain))
-            prop = Property(f"always eventually at({place})", Always(Eventually(Atom("at", place, text=f"at({place})"))))
+            keep = Always(Eventually(Atom("at", place, text=f"at({place})")))
+            prop = Property(f"always eventually at({place})", patrol_formula(keep, c))
             cx = check_property(configs, prop, world).counterexample
             if cx is not None:
                 return (f"the program does not keep the spoken constraint {_said(c)}: {_stops_visiting(cx, place)}; "

@@ -574,3 +574,21 @@ def test_a_constraint_property_is_its_text_parsed(constraint):
 def test_a_constraint_property_works_for_a_name_the_syntax_cannot_spell():
     prop = constraint_property(avoid("room (east)"))
     assert prop.text == "always !at(room (east))" and prop.formula.f.f.name == "room (east)"
+
+
+def test_a_patrol_until_an_event_is_kept_by_a_run_that_hears_it(run_cli, write_case):
+    """"Patrol ... until I say stop": the loop stops on "stop", and the patrol holds on every run that never hears it."""
+    case = json.loads((REPO / "tests" / "language" / "worlds" / "home.json").read_text(encoding="utf-8"))
+    case["recordings"] = [{"utterance": "Patrol the hallway and the living room until I say stop",
+                           "sketch": ["home base", "hallway", "living room", "hallway"]}]
+    path = write_case(case)
+    r = run_cli("synthesize", path)
+    assert r.code == 0, r.err
+    assert '  at any of these steps, on hear "stop": stop there' in r.out and "  then repeat from hallway" in r.out
+    keeps = "(always eventually at(hallway) & always eventually at(living room)) | eventually event(hear:stop)"
+    assert r.out[-1] == f'keeps: {keeps} (said: "Patrol the hallway and the living room")'
+    v = run_cli("verify", path)
+    assert v.code == 0 and f"property 1: {keeps} (said: 'Patrol the hallway and the living room'): holds" in v.out, v.out
+    case["recordings"][0]["sketch"] = ["home base", "hallway", "living room"]  # no loop: a run waits forever
+    r = run_cli("synthesize", write_case(case))
+    assert r.code == 1 and "does not keep the spoken constraint" in r.err[-1], r.err

@@ -97,12 +97,12 @@ def test_a_negated_verb_naming_nothing_is_reported_never_done(run_cli):
 
 def test_synthesis_never_goes_to_a_place_said_to_avoid(synthesize):
     result = synthesize("home", "Don't go into the kitchen", ["home base", "hallway", "bedroom"])
-    assert result.code == 0 and not any("kitchen" in line for line in result.out[1:]), result.out  # [0]: the title
+    assert result.code == 0 and not any("kitchen" in line for line in result.out[1:] if line.startswith("  ")), result.out  # [0]: the title
 
 
 def test_synthesis_of_stay_away_from_the_spill_does_not_visit_it(synthesize):
     result = synthesize("store", "Stay away from the spill", ["charging station", "entrance", "aisle_1"])
-    assert result.code == 0 and not any("spill" in line or "aisle_3" in line for line in result.out[1:]), result.out
+    assert result.code == 0 and not any("spill" in line or "aisle_3" in line for line in result.out[1:] if line.startswith("  ")), result.out
 
 
 # ---------------------------------------------------------------- spoken constraints

@@ -77,7 +77,7 @@ class Parser:
         for n, reader, parts, spoken in self._sentences(text, discourse):
             drafts = [self._draft(reader, part, n, discourse, spoken) for part in parts]
             clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
-        return Hints(clauses=tuple(clauses))
+        return _patrols_until(Hints(clauses=tuple(clauses)))
 
     def mentions(self, text: str) -> tuple[Mention, ...]:
         """The entities ``text`` names outside speech, in order: what a later pronoun may point to."""
@@ -179,6 +179,17 @@ class Parser:
         return Clause(text=draft.text, kind=part.kind, commands=tuple(h for r in draft.readings for h in r.commands),
                       detached=detached, trigger=draft.trigger, opener=part.opener, constraints=constraints,
                       unused=unused)
+
+
+def _patrols_until(hints: Hints) -> Hints:
+    """Each patrol constraint ends on the utterance's *until* events ("patrol the hallway until I say stop"
+    asks for the patrol only until then)."""
+    ends = tuple(trigger for opener, trigger in hints.events if opener == "until")
+    if not ends or not any(c.kind == "patrol" for c in hints.constraints):
+        return hints
+    clauses = tuple(c.model_copy(update={"constraints": tuple(
+        k.model_copy(update={"until": ends}) if k.kind == "patrol" else k for k in c.constraints)}) for c in hints.clauses)
+    return hints.model_copy(update={"clauses": clauses})
 
 
 def _greet_where_escorted(readings: Sequence[Reading]) -> tuple[Reading, ...]:

@@ -14,7 +14,7 @@ from tabula.model.domain import Domain, Frozen
 
 __all__ = [
     "Hole", "Speech", "Argument", "ActionCall", "CommandHint", "Constraint", "UnusedWord", "UNUSED_REASONS",
-    "ENDING_OPENERS", "Clause", "Hints",
+    "ENDING_OPENERS", "Clause", "Hints", "event_token",
 ]
 
 
@@ -106,6 +106,9 @@ class Constraint(Frozen):
     places: tuple[str, ...] = ()
     text: str = ""
     action: ActionCall | None = None
+    until: tuple[ActionCall, ...] = ()
+    """Patrol only: the events that end it ("patrol the hallway until I say stop"); it must hold on every run
+    that hears none of them."""
 
     @model_validator(mode="after")
     def _shape(self) -> "Constraint":
@@ -117,6 +120,8 @@ class Constraint(Frozen):
             raise ValueError(f"an {self.kind} constraint names places and no action")
         elif self.kind == "order" and len(self.places) != 2:
             raise ValueError("an order constraint names exactly two places: first, then")
+        if self.until and self.kind != "patrol":
+            raise ValueError("only a patrol constraint ends on an event")
         return self
 
     @property
@@ -133,14 +138,31 @@ class Constraint(Frozen):
             return f"(!at({then}) until at({first})) | always !at({then})"
         if self.kind == "forbid":
             return f"always !{_atom(self.action)}"  # type: ignore[arg-type]
-        return " & ".join(f"always eventually at({p})" for p in self.places)
+        keep = " & ".join(f"always eventually at({p})" for p in self.places)
+        if not self.until:
+            return keep
+        keep = f"({keep})" if len(self.places) > 1 else keep
+        return " | ".join((keep, *(f"eventually event({event_token(e)})" for e in self.until)))
 
     def as_json(self, domain: Domain) -> dict:
-        """``{"kind", "places", "text", "property"}`` (and ``"action"`` for forbid)."""
+        """``{"kind", "places", "text", "property"}`` (and ``"action"`` for forbid, ``"until"`` for a patrol that
+        ends on an event: its event tokens)."""
         data: dict[str, Any] = {"kind": self.kind, "places": list(self.places), "text": self.text, "property": self.property}
         if self.action is not None:
             data["action"] = self.action.as_json(domain)
+        if self.until:
+            data["until"] = [event_token(e) for e in self.until]
         return data
+
+
+def event_token(event: ActionCall) -> str:
+    """The script token of an event: ``approach``, ``hear:yes``, ``receive:groceries`` (docs/verify.md)."""
+    if event.args and all(isinstance(a, Speech) for a in event.args):
+        return "hear:" + " ".join(a.text for a in event.args)  # type: ignore[union-attr]
+    name = event.action.removeprefix("when_")
+    if not event.args:
+        return name
+    return name + ":" + ":".join("_" if isinstance(a, Hole) else a for a in event.args)  # type: ignore[misc]
 
 
 def _atom(call: ActionCall) -> str:

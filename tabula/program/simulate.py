@@ -29,6 +29,7 @@ from typing import Any, Iterable, Literal
 from tabula.errors import InputError
 from tabula.model import ActionCall, Domain, GroundAction, Hole, ParamRef, Speech
 from tabula.model.program import START, Program, ProgramState, Transition
+from tabula.model.hints import event_token
 from tabula.model.robot import UNKNOWN, is_unknown
 
 __all__ = [
@@ -135,16 +136,6 @@ def state_dict(domain: Domain, state: RobotState) -> dict[str, bool | str | None
 
 def _norm(text: str) -> str:
     return " ".join(text.strip().lower().split())
-
-
-def event_token(event: ActionCall) -> str:
-    """The script token of an event: ``approach``, ``hear:yes``, ``receive:groceries``."""
-    if event.args and all(isinstance(a, Speech) for a in event.args):
-        return "hear:" + " ".join(a.text for a in event.args)  # type: ignore[union-attr]
-    name = event.action.removeprefix("when_")
-    if not event.args:
-        return name
-    return name + ":" + ":".join("_" if isinstance(a, Hole) else a for a in event.args)  # type: ignore[misc]
 
 
 def token_key(token: str) -> str:

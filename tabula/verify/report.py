@@ -14,7 +14,7 @@ from typing import Any, Iterable, Mapping, Sequence
 
 from tabula.model import Constraint, Domain, Hole, Speech, World
 from tabula.model.program import Program
-from tabula.program.simulate import StepGraph
+from tabula.program.simulate import StepGraph, event_token, token_key
 from tabula.verify.configs import ConfigGraph
 from tabula.verify.ltl import (
     Always, And, Atom, Eventually, Formula, Not, Or, Property, PropertyResult, Until, check_property, known_names,
@@ -126,8 +126,16 @@ def constraint_property(c: Constraint) -> Property:
     elif c.kind == "forbid":
         formula = _never(_action_atom(c))
     else:
-        formula = _each([Always(Eventually(_at(p))) for p in c.places])
+        formula = patrol_formula(_each([Always(Eventually(_at(p))) for p in c.places]), c)
     return Property(c.property, formula)
+
+
+def patrol_formula(keep: Formula, c: Constraint) -> Formula:
+    """``keep``, or else one of the events that end the patrol ``c`` ("until I say stop") is heard."""
+    for event in c.until:
+        token = event_token(event)
+        keep = Or(keep, Eventually(Atom("event", token_key(token), text=f"event({token})")))
+    return keep
 
 
 def default_properties(program: Program, world: World | None) -> tuple[tuple[Property, str], ...]:
