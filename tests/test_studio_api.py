@@ -10,7 +10,7 @@ import threading
 import pytest
 from starlette.testclient import TestClient
 
-from conftest import EXAMPLES, REFERENCE_CASES
+from conftest import EXAMPLES, REFERENCE_CASES, REPO
 from tabula.studio import ENDPOINTS, create_app
 from tabula.studio.web import BODY_LIMIT, MAP_BODY_LIMIT
 from tabula.workbench import SessionPool, Store, read_case, sync_recordings
@@ -235,6 +235,13 @@ def test_synthesize_gives_the_cli_program(client, run_cli, name):
     assert answer["text"].splitlines() == text
     steps = [f"  {s['number']}. {s['text']}" for part in answer["steps"] for s in part["steps"]]
     assert steps == [line for line in text if line[:4].strip().rstrip(".").isdigit()]
+
+
+def test_synthesize_lists_the_constraints_the_program_keeps(client, run_cli):
+    path = REPO / "tests" / "cases" / "order_garage_kitchen.json"
+    answer = client.post("/api/synthesize", json=json.loads(path.read_text())).json()
+    assert answer["keeps"] == [line for line in run_cli("synthesize", path).out if line.startswith("keeps: ")] != []
+    assert client.post("/api/synthesize", json=example("groceries")).json()["keeps"] == []
 
 
 def test_synthesize_reads_the_original_suites_format(client, run_cli):

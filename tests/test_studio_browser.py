@@ -260,3 +260,15 @@ def test_a_domain_file_and_a_case_file_can_be_opened(studio, tmp_path):
     studio.page.wait_for_selector("#status:has-text('opened tidy')")
     assert studio.page.locator(".region-item").count() == 5
     assert studio.page.locator("#map-select").input_value() == "maps/map_small.pgm"
+
+
+def test_the_program_shows_the_constraints_it_keeps(studio, run_cli):
+    """A spoken constraint is shown with the program (the text form's keeps: line), not only in its JSON."""
+    path = REPO / "tests" / "cases" / "avoid_kitchen.json"
+    studio.page.set_input_files("#case-open", str(path))
+    studio.page.wait_for_selector("#status:has-text('opened avoid_kitchen')")
+    assert studio.synthesize().startswith("program: ")
+    keeps = [line for line in run_cli("synthesize", path).out if line.startswith("keeps: ")]
+    assert keeps == ['keeps: always !at(kitchen) (said: "don\'t go into the kitchen")']
+    assert studio.page.locator("#program .keeps").all_inner_texts() == keeps
+    assert "kitchen" not in " ".join(studio.steps())

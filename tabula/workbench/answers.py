@@ -56,7 +56,8 @@ def outcome_json(outcome: Outcome, domain: Domain) -> dict[str, Any]:
 
 def synthesis_answer(session: Session, feedback_time: float | None = 10.0) -> dict[str, Any]:
     """``{"program", "warnings", ...}``: the program as ``tabula synthesize --format json`` prints it (None
-    when a recording has no admissible trace), the warnings it prints, and the page's extras."""
+    when a recording has no admissible trace), the warnings it prints, and the page's extras (``keeps``: the text
+    form's line for each spoken constraint the program keeps)."""
     warnings = synthesis_warnings(session, with_feedback=bool(feedback_time), time_limit=feedback_time or 0.0)
     failed = session.failed
     program = session.program if failed is None else None
@@ -67,6 +68,8 @@ def synthesis_answer(session: Session, feedback_time: float | None = 10.0) -> di
                                                "message": failure_message(failed)},
         "text": render_text(program) if program is not None else None,
         "steps": program_parts(program) if program is not None else [],
+        "keeps": [line for line in render_text(program).splitlines() if line.startswith("keeps: ")]
+        if program is not None else [],
         "recordings": [outcome_json(o, session.domain) for o in session.outcomes],
     }
 

@@ -140,7 +140,8 @@ export function renderProgram(app, answer) {
     ...part.entry.map(line => h("div", {class: "entry"}, line)),
     h("ol", {class: "steps"}, ...part.steps.map(step => h("li", {class: "step", dataset: {number: step.number, state: step.state}},
       `${step.number}. ${step.text}`, ...marks(step.actions)))),
-    ...part.ending.map(line => h("div", {class: "ending"}, line)))));
+    ...part.ending.map(line => h("div", {class: "ending"}, line)))),
+    ...(answer.keeps || []).map(line => h("div", {class: "keeps"}, line)));
 }
 
 // ---------------------------------------------------------------- verification
