@@ -406,8 +406,10 @@ def test_an_order_constraint_the_sketch_breaks_is_an_error(run_cli, write_case):
 
 def test_never_grab_the_toy_fills_the_hole_with_another_item(run_cli, write_case):
     path = CASES / "forbid_toy.json"
-    out = "\n".join(run_cli("synthesize", path).out)
-    assert "grab(toy)" not in out and "put(groceries_cold, chest)" in out
+    out = run_cli("synthesize", path).out
+    steps = "\n".join(line for line in out if not line.startswith("keeps: "))
+    assert "grab(toy)" not in steps and "put(groceries_cold, chest)" in steps
+    assert out[-1] == 'keeps: always !grab(toy) (said: "Never grab the toy")'  # the constraint is shown
     data = case_json("forbid_toy")
     data["recordings"][0]["utterance"] = "Put something in the chest."
     assert "put(toy, chest)" in "\n".join(run_cli("synthesize", write_case(data)).out), "the hole would take the toy"
@@ -450,8 +452,10 @@ def test_entering_a_world_avoid_region_fails_verification():
 
 def test_a_branch_constraint_binds_the_main_program(run_cli, write_case):
     path = CASES / "branch_constraint.json"
-    out = "\n".join(run_cli("synthesize", path).out)
-    assert "grab(toy)" not in out and "put(groceries_cold, chest)" in out
+    out = run_cli("synthesize", path).out
+    steps = "\n".join(line for line in out if not line.startswith("keeps: "))
+    assert "grab(toy)" not in steps and "put(groceries_cold, chest)" in steps
+    assert out[-1] == 'keeps: always !grab(toy) (said: "Never grab the toy")'  # the constraint is shown
     data = case_json("branch_constraint")
     data["recordings"][1]["sketch"] = ["bedroom", "hallway"]
     data["recordings"][1]["utterance"] = "When I say stop, go to the hallway."
@@ -570,3 +574,21 @@ def test_a_constraint_property_is_its_text_parsed(constraint):
 def test_a_constraint_property_works_for_a_name_the_syntax_cannot_spell():
     prop = constraint_property(avoid("room (east)"))
     assert prop.text == "always !at(room (east))" and prop.formula.f.f.name == "room (east)"
+
+
+def test_a_patrol_until_an_event_is_kept_by_a_run_that_hears_it(run_cli, write_case):
+    """"Patrol ... until I say stop": the loop stops on "stop", and the patrol holds on every run that never hears it."""
+    case = json.loads((REPO / "tests" / "language" / "worlds" / "home.json").read_text(encoding="utf-8"))
+    case["recordings"] = [{"utterance": "Patrol the hallway and the living room until I say stop",
+                           "sketch": ["home base", "hallway", "living room", "hallway"]}]
+    path = write_case(case)
+    r = run_cli("synthesize", path)
+    assert r.code == 0, r.err
+    assert '  at any of these steps, on hear "stop": stop there' in r.out and "  then repeat from hallway" in r.out
+    keeps = "(always eventually at(hallway) & always eventually at(living room)) | eventually event(hear:stop)"
+    assert r.out[-1] == f'keeps: {keeps} (said: "Patrol the hallway and the living room")'
+    v = run_cli("verify", path)
+    assert v.code == 0 and f"property 1: {keeps} (said: 'Patrol the hallway and the living room'): holds" in v.out, v.out
+    case["recordings"][0]["sketch"] = ["home base", "hallway", "living room"]  # no loop: a run waits forever
+    r = run_cli("synthesize", write_case(case))
+    assert r.code == 1 and "does not keep the spoken constraint" in r.err[-1], r.err

@@ -17,6 +17,7 @@ from conftest import REPO
 from tabula.language import Parser
 from tabula.language.parser import MAX_UTTERANCE_CHARS, MAX_UTTERANCE_WORDS
 from tabula.model.load import load_case, load_domain
+from tabula.model import Hole
 from tabula.verify import parse_property
 
 WORLDS = REPO / "tests" / "language" / "worlds"
@@ -96,12 +97,12 @@ def test_a_negated_verb_naming_nothing_is_reported_never_done(run_cli):
 
 def test_synthesis_never_goes_to_a_place_said_to_avoid(synthesize):
     result = synthesize("home", "Don't go into the kitchen", ["home base", "hallway", "bedroom"])
-    assert result.code == 0 and not any("kitchen" in line for line in result.out[1:]), result.out  # [0]: the title
+    assert result.code == 0 and not any("kitchen" in line for line in result.out[1:] if line.startswith("  ")), result.out  # [0]: the title
 
 
 def test_synthesis_of_stay_away_from_the_spill_does_not_visit_it(synthesize):
     result = synthesize("store", "Stay away from the spill", ["charging station", "entrance", "aisle_1"])
-    assert result.code == 0 and not any("spill" in line or "aisle_3" in line for line in result.out[1:]), result.out
+    assert result.code == 0 and not any("spill" in line or "aisle_3" in line for line in result.out[1:] if line.startswith("  ")), result.out
 
 
 # ---------------------------------------------------------------- spoken constraints
@@ -229,6 +230,26 @@ def test_every_event_clause_names_its_opener(run_cli, utterance, opener):
     assert all("opener" not in c for c in clauses if c["kind"] == "command")
 
 
+def test_a_greeting_before_an_escort_is_said_where_the_person_is(run_cli, synthesize):
+    utterance = "When a customer comes in, greet them and walk them to the bakery"
+    (_, clause) = parsed(run_cli, "store", utterance)
+    assert calls(clause) == ["moveTo(customer)", "say(Hello!)", "moveTo(bakery)"]
+    result = synthesize("store", utterance, ["charging station", "entrance", "bakery"])
+    assert result.code == 0, result.err
+    assert result.out[1:4] == ["  on approach: go to customer", '  1. at customer: say("Hello!")',
+                               "  2. at bakery: (nothing)"], result.out
+
+
+def test_an_unless_condition_with_no_event_is_reported_and_never_visited(run_cli, synthesize):
+    clauses = parsed(run_cli, "home", "Go to the kitchen unless someone is in the garage")
+    assert clauses[1]["opener"] == "unless" and not clauses[1].get("detached")
+    assert [w["word"] for w in clauses[1]["unused"]] == ["unless", "garage"]
+    result = synthesize("home", "Go to the kitchen unless someone is in the garage", ["home base", "kitchen"])
+    steps = [line for line in result.out if line.startswith("  ")]
+    assert result.code == 0 and steps and not any("garage" in line for line in steps), result.out
+    assert any("'garage' is in an 'unless' condition" in line for line in result.err), result.err
+
+
 def test_until_and_unless_are_never_the_branch_condition():
     parser = Parser(load_domain("home"))
     hints = parser.parse("patrol the hallway until I say stop")
@@ -339,3 +360,38 @@ def test_an_utterance_past_the_limits_is_refused_with_one_line(run_cli, text, me
 def test_the_longest_utterance_allowed_still_parses():
     text = ("go to the kitchen and " * (MAX_UTTERANCE_WORDS // 5))[:MAX_UTTERANCE_CHARS]
     assert len(Parser(load_domain("home")).parse(text).commands) == MAX_UTTERANCE_WORDS // 5
+
+
+# ---------------------------------------------------------------- pronouns into the previous recording
+
+
+@pytest.mark.parametrize("utterance, previous, expected", [
+    ("put them in the cabinets", "when I arrive, grab the groceries", ["put(groceries, cabinets)"]),
+    ("put them in the cabinets", None, ["put(_, cabinets)"]),
+    ("put them in the cabinets", "pick up the toy and the groceries", ["put(_, cabinets)"]),  # two agree: a hole
+    ("put it in the chest", "pick up the toy and the groceries", ["put(toy, chest)"]),  # "it" is singular
+    # the utterance's own candidates come first, even when they are ambiguous
+    ("pick up the toy and the groceries and put them in the chest", "grab the groceries",
+     ["grab(toy)", "grab(groceries)", "put(_, chest)"]),
+])
+def test_a_pronoun_may_point_into_the_previous_recording(run_cli, utterance, previous, expected):
+    extra = ("--after", previous) if previous else ()
+    result = run_cli("parse", utterance, "--case", WORLDS / "home.json", "--format", "json", *extra)
+    assert result.code == 0, result.err
+    (clause,) = json.loads("\n".join(result.out))["clauses"]
+    assert calls(clause) == expected
+
+
+def test_a_session_reads_the_previous_recording_for_pronouns(tmp_path):
+    from tabula.model.load import load_case
+    from tabula.session import Session
+
+    case = json.loads((WORLDS / "home.json").read_text(encoding="utf-8"))
+    case["recordings"] = [{"utterance": "Put the groceries in the cabinets.", "sketch": ["home base", "garage", "kitchen"]},
+                          {"utterance": "When I arrive, bring them to the chest.", "sketch": ["home base", "living room"]}]
+    (tmp_path / "case.json").write_text(json.dumps(case), encoding="utf-8")
+    session = Session.from_case(load_case(tmp_path / "case.json"))
+    assert session.outcomes[1].hints.commands[0].alternatives[0].args == ("groceries", "chest")
+    assert "put(groceries, chest)" in str(session.outcomes[1].result.trace)
+    session.remove_recording(0)  # now nothing before it names what "them" is: a hole again
+    assert session.outcomes[0].hints.commands[0].alternatives[0].args[0] == Hole(category="grabbable")

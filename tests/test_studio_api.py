@@ -10,7 +10,7 @@ import threading
 import pytest
 from starlette.testclient import TestClient
 
-from conftest import EXAMPLES, REFERENCE_CASES
+from conftest import EXAMPLES, REFERENCE_CASES, REPO
 from tabula.studio import ENDPOINTS, create_app
 from tabula.studio.web import BODY_LIMIT, MAP_BODY_LIMIT
 from tabula.workbench import SessionPool, Store, read_case, sync_recordings
@@ -196,10 +196,22 @@ def test_parse_gives_the_hints_of_tabula_parse(client, run_cli):
     assert only_domain == json.loads("\n".join(cli.out))
 
 
+def test_parse_reads_the_previous_recording_for_pronouns(client, run_cli):
+    body = {"utterance": "Put them in the cabinets.", "domain": "home", "previous": "Grab the groceries."}
+    hints = client.post("/api/parse", json=body).json()["hints"]
+    assert hints["clauses"][0]["commands"][0]["alternatives"][0]["args"] == {"item": "groceries", "place": "cabinets"}
+    cli = run_cli("parse", body["utterance"], "--format", "json", "--domain", "home", "--after", body["previous"])
+    assert hints == json.loads("\n".join(cli.out))
+    alone = client.post("/api/parse", json={**body, "previous": ""}).json()["hints"]
+    assert alone["clauses"][0]["commands"][0]["alternatives"][0]["args"]["item"] is None
+
+
 @pytest.mark.parametrize("body, status, start", [
     ({}, 422, "utterance: missing"),
     ({"utterance": 3}, 422, "utterance: missing or not a string"),
     ({"utterance": "x" * 2001}, 422, "utterance: too long"),
+    ({"utterance": "hi", "previous": 3}, 422, "previous: missing or not a string"),
+    ({"utterance": "hi", "previous": "x" * 2001}, 422, "previous: too long"),
     ({"utterance": "hi", "domain": "moon"}, 422, "domain: unknown domain"),
     ({"utterance": "hi", "colour": "red"}, 422, "colour: unknown field"),
     ({"utterance": "hi", "case": {"format": "tabula-case/1", "domain": "home", "world": {"regions": [{"name": ""}]}}},
@@ -223,6 +235,13 @@ def test_synthesize_gives_the_cli_program(client, run_cli, name):
     assert answer["text"].splitlines() == text
     steps = [f"  {s['number']}. {s['text']}" for part in answer["steps"] for s in part["steps"]]
     assert steps == [line for line in text if line[:4].strip().rstrip(".").isdigit()]
+
+
+def test_synthesize_lists_the_constraints_the_program_keeps(client, run_cli):
+    path = REPO / "tests" / "cases" / "order_garage_kitchen.json"
+    answer = client.post("/api/synthesize", json=json.loads(path.read_text())).json()
+    assert answer["keeps"] == [line for line in run_cli("synthesize", path).out if line.startswith("keeps: ")] != []
+    assert client.post("/api/synthesize", json=example("groceries")).json()["keeps"] == []
 
 
 def test_synthesize_reads_the_original_suites_format(client, run_cli):

@@ -9,6 +9,7 @@ takes are detached; entities in speech or in an event's subject are not entities
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from bisect import bisect_left, bisect_right
 from typing import Sequence
@@ -22,8 +23,8 @@ from tabula.language.entities import EntityIndex, EntityMatch
 from tabula.language.filling import best_filled
 from tabula.language.lexicon import Lexicon
 from tabula.language.order import Draft, order_constraints
-from tabula.language.pronouns import Discourse, Pronouns
-from tabula.language.reading import VerbContext, VerbReader
+from tabula.language.pronouns import Discourse, Mention, Pronouns
+from tabula.language.reading import Reading, VerbContext, VerbReader
 from tabula.language.tokens import Token, sentences, tokenize
 from tabula.language.unused import Suggester, unused_words
 from tabula.language.words import HEAR_VERBS, PRONOUN_AGREEMENT
@@ -67,21 +68,35 @@ class Parser:
         self._suggest = Suggester(self._entities.named, lemmas, self._entities.key)
         self._place = domain.action(domain.move_action).params[0].category
 
-    def parse(self, text: str) -> Hints:
-        """The hints of one utterance: its clauses in order ("" has none); InputError past the length limits."""
+    def parse(self, text: str, previous: str | None = None) -> Hints:
+        """The hints of one utterance: its clauses in order ("" has none); InputError past the length limits.
+        ``previous`` is the utterance of the recording before it: a pronoun with no antecedent in ``text`` may
+        point into it (docs/language.md, "Pronouns")."""
+        discourse = Discourse(earlier=self.mentions(previous) if previous else ())
+        clauses: list[Clause] = []
+        for n, reader, parts, spoken in self._sentences(text, discourse):
+            drafts = [self._draft(reader, part, n, discourse, spoken) for part in parts]
+            clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
+        return _patrols_until(Hints(clauses=tuple(clauses)))
+
+    def mentions(self, text: str) -> tuple[Mention, ...]:
+        """The entities ``text`` names outside speech, in order: what a later pronoun may point to."""
+        discourse = Discourse()
+        for _ in self._sentences(text, discourse):
+            pass
+        return tuple(discourse.mentions)
+
+    def _sentences(self, text: str, discourse: Discourse):
+        """Each sentence of ``text`` read (number, reader, parts, speech tokens), its mentions added to ``discourse``."""
         _check_length(text)
         tokens = tokenize(text)
         _check_length(text, tokens)
-        discourse = Discourse()
-        clauses: list[Clause] = []
         for n, sentence in enumerate(sentences(tokens)):
             reader = SentenceReader(text, sentence, self._entities.find(sentence), self._lexicon)
             parts = reader.parts()
             spoken = _spoken(parts)
             discourse.add(n, [e for e in reader.entities if e.start not in spoken], [reader.word(i) for i in range(len(sentence))])
-            drafts = [self._draft(reader, part, n, discourse, spoken) for part in parts]
-            clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
-        return Hints(clauses=tuple(clauses))
+            yield n, reader, parts, spoken
 
     # ------------------------------------------------------------ drafts
 
@@ -101,7 +116,7 @@ class Parser:
             if reading.commands:
                 discourse.last_calls = reading.commands[-1].alternatives
             readings.append(reading)
-        return Draft(part, text, tuple(entities), readings=tuple(readings))
+        return Draft(part, text, tuple(entities), readings=_greet_where_escorted(readings))
 
     def _event(self, reader: SentenceReader, part: Part, text: str, spoken: set[int]) -> Draft:
         """An event clause: its trigger (if its verb names one and is not negated) and what it covers."""
@@ -154,14 +169,49 @@ class Parser:
                 covered |= {verb.particle_index} - {None}  # type: ignore[operator]
         if part.kind == "event" and draft.trigger is None:
             reported += _unused_condition(reader, part, draft, reported)
+        unread = _unread_unless(part, draft, used)
+        reported += unread
         moving = {v.index for v, r in zip(part.verbs, draft.readings)
                   if any(a.action == self.domain.move_action for h in r.commands for a in h.alternatives)}
         unused = unused_words(reader, part, covered, heads, reported, self._suggest, moving)
-        detached = tuple(dict.fromkeys(e.name for e in draft.entities if e not in used))
+        detached = () if unread else tuple(dict.fromkeys(e.name for e in draft.entities if e not in used))
         constraints = tuple(dict.fromkeys(c for r in draft.readings for c in r.constraints)) + draft.constraints
         return Clause(text=draft.text, kind=part.kind, commands=tuple(h for r in draft.readings for h in r.commands),
                       detached=detached, trigger=draft.trigger, opener=part.opener, constraints=constraints,
                       unused=unused)
+
+
+def _patrols_until(hints: Hints) -> Hints:
+    """Each patrol constraint ends on the utterance's *until* events ("patrol the hallway until I say stop"
+    asks for the patrol only until then)."""
+    ends = tuple(trigger for opener, trigger in hints.events if opener == "until")
+    if not ends or not any(c.kind == "patrol" for c in hints.constraints):
+        return hints
+    clauses = tuple(c.model_copy(update={"constraints": tuple(
+        k.model_copy(update={"until": ends}) if k.kind == "patrol" else k for k in c.constraints)}) for c in hints.clauses)
+    return hints.model_copy(update={"clauses": clauses})
+
+
+def _greet_where_escorted(readings: Sequence[Reading]) -> tuple[Reading, ...]:
+    """A greeting right before an escort greets the person escorted, where they are: the escort's move to the
+    person comes first ("greet them and walk them to the bakery": moveTo(customer), say, moveTo(bakery)),
+    not a greeting said before the robot reaches them."""
+    out = list(readings)
+    for i in range(1, len(out)):
+        if out[i].rule == "escort" and out[i - 1].rule == "greeting" and len(out[i].commands) == 2:
+            to_person, rest = out[i].commands[0], out[i].commands[1:]
+            out[i - 1] = dataclasses.replace(out[i - 1], commands=(to_person, *out[i - 1].commands))
+            out[i] = dataclasses.replace(out[i], commands=rest)
+    return tuple(out)
+
+
+def _unread_unless(part: Part, draft: Draft, used: set[EntityMatch]) -> list[tuple[int, UnusedWord]]:
+    """The entities of an "unless" clause that names no event: reported, never detached — visiting what a
+    negated condition names would do the opposite of what was said ("unless someone is in the garage")."""
+    if part.kind != "event" or draft.trigger is not None or part.opener != "unless":
+        return []
+    return [(e.start, UnusedWord(word=e.name, kind="object", reason="is in an 'unless' condition the robot cannot "
+                                 "check, so it is not visited")) for e in draft.entities if e not in used]
 
 
 def _unused_condition(reader: SentenceReader, part: Part, draft: Draft,
@@ -215,6 +265,6 @@ def _wordnet_loader():
     return lambda: wordnet.load_wordnet()
 
 
-def parse_utterance(text: str, domain: Domain, world: World | None = None) -> Hints:
-    """Parse one utterance for ``domain`` (and ``world``, whose names count as entities)."""
-    return Parser(domain, world).parse(text)
+def parse_utterance(text: str, domain: Domain, world: World | None = None, previous: str | None = None) -> Hints:
+    """Parse one utterance for ``domain`` (and ``world``, whose names count as entities), after ``previous``."""
+    return Parser(domain, world).parse(text, previous)
