@@ -1,7 +1,8 @@
 """Trace synthesis: one grounded TraceProblem per recording, solved by a named backend."""
 
 from tabula.synthesis.checker import Report, check, evaluate
-from tabula.synthesis.problem import TraceProblem, build_problem
+from tabula.synthesis.grounding import build_problem
+from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.registry import BACKENDS, Backend, available_backends, get_backend
 from tabula.synthesis.result import Cost, Stats, Status, SynthesisResult
 
