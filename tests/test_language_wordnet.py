@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from importlib import resources
 from pathlib import Path
 
@@ -203,3 +204,39 @@ def test_lemma_only_mode_drops_what_only_wordnet_knows(no_wordnet):
     parser = Parser(load_domain("home"), use_wordnet=False)
     assert parser.parse("Ride to the garage").commands == ()
     assert parser.parse("Ride to the garage").detached == ("garage",)
+
+
+def test_the_fast_verb_index_is_the_one_nltk_reads():
+    """The verbs-only reader parses index.verb itself (plain reads); nltk's own parser gives the same map."""
+    from nltk.corpus.reader.wordnet import VERB, WordNetCorpusReader
+
+    class NltkVerbs(WordNetCorpusReader):
+        def _load_lemma_pos_offset_map(self):
+            self._FILEMAP = {VERB: "verb"}
+            try:
+                super()._load_lemma_pos_offset_map()
+            finally:
+                del self._FILEMAP
+
+        def _scan_satellites(self):
+            self.satellite_offsets = set()
+
+    root = str(wordnet.locate_wordnet())
+    ours = wordnet.open_wordnet(root)._lemma_pos_offset_map
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "multilingual functions are not available": none are used
+        theirs = NltkVerbs(root, None)._lemma_pos_offset_map
+    assert len(ours) > 10_000 and {k: dict(v) for k, v in ours.items()} == {k: dict(v) for k, v in theirs.items()}
+
+
+@pytest.mark.parametrize("line, message", [
+    ("bring v 2 0 2 0 2003\n", "synset and sense counts disagree"),
+    ("bring v two 0 2 0 1 2\n", "invalid literal"),
+    ("bring\n", "list index out of range"),
+])
+def test_a_malformed_verb_index_line_is_named(line, message):
+    from nltk.corpus.reader.wordnet import WordNetError
+
+    with pytest.raises(WordNetError, match=f"file index.verb, line 7: .*{message}"):
+        wordnet._index_entry(line, 7)
+    assert wordnet._index_entry("bring v 2 1 @ 2 1 02 03\n", 1) == ("bring", "v", [2, 3])
