@@ -425,3 +425,20 @@ def test_backends_agree_on_generated_problems_with_triggers_and_branches(p):
 def test_backends_agree_on_more_generated_problems_with_triggers(p):
     assume(len(p.move_targets) <= 8)
     _check_generated(p)
+
+
+def test_an_object_the_first_move_creates_at_the_start_point_is_free_at_a_later_visit_there():
+    """Rule 5 places the first move's creation at the start point, which a later first visit may be at: using
+    the object there creates nothing again (found by generated problems; A* once charged it twice)."""
+    h = Hints(clauses=(Clause(text="", kind="command", commands=(
+        CommandHint(alternatives=(ActionCall(action="put", args=("groceries", Hole(category="container"))),)),)),))
+    world = World(regions=(Region(name="kitchen"), Region(name="garage")))
+    start = {v.name: v.initial for v in SMALL_HOME.state}
+    start.update(currLocation="kitchen", carryingItem="toy")
+    p = build_problem(SMALL_HOME, world, waypoints_from_regions(["kitchen", "kitchen", "kitchen"]), h, Penalties(),
+                      start_state=start)
+    results = solve_all(p)
+    assert_agree(p, results)
+    r = results["astar"]
+    assert r.cost.total == 5 and evaluate(p, r.trace).created == (("countertop", "kitchen"), ("groceries", "kitchen"))
+    assert str(r.trace).startswith("moveTo(countertop) put(toy, countertop) moveTo(kitchen)")

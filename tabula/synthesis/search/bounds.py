@@ -53,6 +53,8 @@ class Bounds:
         self.makers = {fact: frozenset(found) for fact, found in makers.items()}
         self.support = tuple(self._support(ms) for ms in p.hint_matches)
         self.remote = tuple(self._remote_args(c) for c in range(t.n))
+        self.remote_names = tuple(self._remote_names(c) for c in range(t.n))
+        """The object names of ``remote[c]``, in its order."""
         self.places = tuple(self._place_of(c) for c in range(t.n))
         self.move_cost = tuple(t.creation_cost[x] if t.move_creates[i] else 0 for i, x in enumerate(t.targets))
         self._visits: dict[tuple, tuple[int, int]] = {}
@@ -82,17 +84,22 @@ class Bounds:
             if self.makers.get((var, value)) and all(not p.candidates[i].is_move for i in self.makers[(var, value)])
         )
 
-    def _remote_args(self, c: int) -> tuple[tuple[int, int, int], ...]:
-        """The physical arguments of candidate ``c`` that may need a creation, as (creation cost,
-        target index or -1, cost of moving there): the carried one its preconditions fix is left out,
-        and where they fix none the dearest one (it may be carried)."""
+    def _remote_names(self, c: int) -> tuple[str, ...]:
+        """The names :meth:`_remote_args` keeps, in its order."""
         t = self.t
         carry = dict(t.p.candidates[c].pre).get(t.p.carry_index, None)
         args = [a for a in dict.fromkeys(t.physical[c]) if a != carry]
         if carry is None and args:
             args.remove(max(args, key=lambda a: t.creation_cost[a]))
+        return tuple(args)
+
+    def _remote_args(self, c: int) -> tuple[tuple[int, int, int], ...]:
+        """The physical arguments of candidate ``c`` that may need a creation, as (creation cost,
+        target index or -1, cost of moving there): the carried one its preconditions fix is left out,
+        and where they fix none the dearest one (it may be carried)."""
+        t = self.t
         out = []
-        for a in args:
+        for a in self._remote_names(c):
             i = t.target_index.get(a, -1)
             move = t.creation_cost[a] if i >= 0 and t.move_creates[i] else 0
             out.append((t.creation_cost[a], i, move))
@@ -134,7 +141,8 @@ class Bounds:
             candidates = frozenset().union(*(t.p.hint_matches[j] for j in todo))
             extra += any(w.isdisjoint(candidates) for w in writes)
         base = self.spread(new + current, hinted + extra)
-        anywhere, at_free = self.located(sid, todo, visited, loc, free | (1 << loc if loc >= 0 else 0), writes)
+        spare = frozenset(x[1] if isinstance(x, tuple) else x for x in made)  # created already: maybe free
+        anywhere, at_free = self.located(sid, todo, visited, loc, free | (1 << loc if loc >= 0 else 0), writes, spare)
         if anywhere >= INF:
             return INF, INF
         place = min(at_free, max(anywhere, self.spread(new + current + 1, hinted + extra) - base))
@@ -222,12 +230,15 @@ class Bounds:
                 out.append(makers)
         return tuple(out)
 
-    def local_cost(self, c: int, visited: int, loc: int, free: int = -1) -> int:
+    def local_cost(self, c: int, visited: int, loc: int, free: int = -1, spare: frozenset = frozenset()) -> int:
         """Least creation cost of doing ``c`` at a first visit still to come or at the current one
         (INF: no such visit can do it): its arguments other than the carried item are created,
-        except one that is the visit's place. With ``free`` (a target bitmask) only those places
-        count, and moving there costs nothing."""
+        except one that is the visit's place or in ``spare``. With ``free`` (a target bitmask) only
+        those places count, and moving there costs nothing."""
         args = self.remote[c]
+        if spare:
+            args = tuple((0 if name in spare else cost, i, move)
+                         for (cost, i, move), name in zip(args, self.remote_names[c]))
         place = self.places[c]
         if place is not None:
             if place < 0 or not (free >> place & 1 if free >= 0 else place == loc or not visited >> place & 1):
@@ -249,12 +260,13 @@ class Bounds:
         return best
 
     def located(self, sid: int, todo: tuple[int, ...], visited: int, loc: int, free: int,
-                writes: tuple = ()) -> tuple[int, int]:
+                writes: tuple = (), spare: frozenset = frozenset()) -> tuple[int, int]:
         """What the remaining commands (``todo``), their support action and the ``writes`` a replay
         needs cost beyond their action for where they happen: (least creation cost anywhere, least
         creation cost at one of the ``free`` places, which later visits need anyway), the largest
-        over those actions."""
-        key = (sid, todo, visited, loc, free, writes)
+        over those actions. Objects in ``spare`` (created already, here or at the start point) are
+        counted as free wherever they are used: a relaxation, so the bound stays admissible."""
+        key = (sid, todo, visited, loc, free, writes, spare)
         found = self._local.get(key)
         if found is None:
             groups = [self.t.p.hint_matches[j] for j in todo if not self.t.free_hint[j]]
@@ -264,8 +276,8 @@ class Bounds:
             groups.extend(writes)
             anywhere = at_free = 0
             for group in groups:
-                anywhere = max(anywhere, min(self.local_cost(c, visited, loc) for c in group))
-                at_free = max(at_free, min(self.local_cost(c, visited, loc, free) for c in group))
+                anywhere = max(anywhere, min(self.local_cost(c, visited, loc, -1, spare) for c in group))
+                at_free = max(at_free, min(self.local_cost(c, visited, loc, free, spare) for c in group))
             found = self._local[key] = (anywhere, at_free)
         return found
 
@@ -281,7 +293,8 @@ class Bounds:
         needed.discard(t.carried[sid])
         if loc >= 0:
             needed.discard(t.targets[loc])  # the visit is at it: using it here creates nothing
-        return sum(t.creation_cost[o] for o in needed - made)
+        noted = {x[1] for x in made if isinstance(x, tuple)}  # created at the start point: maybe free there
+        return sum(t.creation_cost[o] for o in needed - made - noted)
 
     # ---------------------------------------------------------- the replay
 

@@ -47,6 +47,9 @@ forced replay follows); the final move enters an earlier recording's state."""
 
 _NONE = frozenset()
 
+AT_START = "at start"
+"""Tags the note in ``made`` of an object the first move created at the start point (see ``Space._arrival``)."""
+
 
 class Edge(NamedTuple):
     """A successor: ``label`` the candidate appended (-1 for END), the child key for a STEP."""
@@ -152,10 +155,11 @@ class Space:
         t = self.t
         target = t.move_target[c]
         cost = (0 if has or loc < 0 else t.ew)
-        if t.move_creates[target] and t.targets[target] not in made:
+        created = t.move_creates[target] and t.targets[target] not in made
+        if created:
             cost += t.creation_cost[t.targets[target]]
         wi2, hk2, det2 = t.advance_w(wi, c), t.advance_h(hk, c), det | t.cover[c]
-        base = (nxt, wi2, hk2, det2, target, visited | 1 << target, False, _NONE)
+        base = (nxt, wi2, hk2, det2, target, visited | 1 << target, False, self._arrival(loc, made, target, created))
         met = t.met(wi2, hk2, det2)
         if mark is not None:
             mark2, fine2 = self._mark_move(mark, fine, wi, wi2, hk, hk2, c)
@@ -166,6 +170,20 @@ class Space:
             if mark2[5] == NEVER:
                 edges.append(Edge(c, STEP, base + (mark2, fine2), cost, 1))
         return edges
+
+    def _arrival(self, loc: int, made: frozenset, target: int, created: bool) -> frozenset:
+        """``made`` of a new visit: nothing is created there yet, except what the first move created. Rule 5
+        places a move's creation at the visit before it — for the first move the start point, which is no
+        visit, so a later first visit may be there and use the object without creating it again. That
+        object is kept as a note ``(AT_START, name)`` in every later visit's ``made`` (a note never equals a
+        name) and becomes a name again at a visit of the start point."""
+        t = self.t
+        if loc < 0:
+            return frozenset({(AT_START, t.targets[target])}) if created else _NONE
+        notes = frozenset(x for x in made if isinstance(x, tuple))
+        if notes and t.targets[target] == t.p.start:
+            return notes | {name for _, name in notes}
+        return notes
 
     def _new_mark(self, wi: int, hk: int, target: int, c: int):
         """The lasso will close at this visit: the cycle starts with this move."""
