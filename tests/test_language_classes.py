@@ -9,7 +9,6 @@ or a warning names the word.
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
 

@@ -85,7 +85,7 @@ def test_domains_are_listed_and_shown(client):
 
 @pytest.mark.parametrize("name", ["moon", "home.json", "passwd.json"])
 def test_an_unknown_domain_is_refused_without_reading_a_file(client, name):
-    assert error_of(client.get(f"/api/domains/{name}"), 422).startswith(f"domain: unknown domain; known: home, ")
+    assert error_of(client.get(f"/api/domains/{name}"), 422).startswith("domain: unknown domain; known: home, ")
 
 
 def test_a_domain_path_matches_no_route(client):

@@ -208,7 +208,7 @@ def locate_wordnet(source: Path | None = None, base: Path | None = None) -> Any:
 
 def _verb_reader_class() -> type:
     """A WordNetCorpusReader that indexes only verbs (the parser looks up no other part of speech)."""
-    from nltk.corpus.reader.wordnet import VERB, WordNetCorpusReader
+    from nltk.corpus.reader.wordnet import WordNetCorpusReader
 
     class VerbWordNet(WordNetCorpusReader):
         """WordNet 3.0 with only the verb index loaded: a fraction of the full reader's start-up time."""

@@ -11,7 +11,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Unknown", "UNKNOWN", "StateValue", "is_unknown", "merge_values"]
+from tabula.model.domain import Domain, ParamRef
+from tabula.model.hints import Hole, Speech
+
+__all__ = ["Unknown", "UNKNOWN", "StateValue", "is_unknown", "merge_values", "bind_conditions"]
 
 
 @dataclass(frozen=True)
@@ -46,3 +49,21 @@ def merge_values(states: list[tuple[StateValue, ...]]) -> tuple[StateValue, ...]
         raise ValueError("no state to merge")
     return tuple(column[0] if all(v == column[0] and type(v) is type(column[0]) for v in column) else UNKNOWN
                  for column in zip(*states))
+
+
+def bind_conditions(domain: Domain, name: str, args: tuple, conditions: dict) -> list[tuple[int, StateValue]]:
+    """The pre- or postconditions of action ``name`` called with ``args``, as (variable index, value): parameter
+    references are bound to the arguments; one bound to a hole (``when_receive(_)``: the item is not known) has
+    the unknown value."""
+    schema = domain.action(name)
+    index = {v.name: i for i, v in enumerate(domain.state)}
+    binding = {p.name: a for p, a in zip(schema.params, args)}
+    out = []
+    for var, value in conditions.items():
+        if isinstance(value, ParamRef):
+            bound = binding.get(value.param)
+            if bound is None:
+                continue
+            value = UNKNOWN if isinstance(bound, Hole) else bound.text if isinstance(bound, Speech) else bound
+        out.append((index[var], value))
+    return out

@@ -27,10 +27,10 @@ from dataclasses import dataclass, field
 from typing import Any, Iterable, Literal
 
 from tabula.errors import InputError
-from tabula.model import ActionCall, Domain, GroundAction, Hole, ParamRef, Speech
+from tabula.model import ActionCall, Domain, GroundAction
 from tabula.model.program import START, Program, ProgramState, Transition
 from tabula.model.hints import event_token
-from tabula.model.robot import UNKNOWN, is_unknown
+from tabula.model.robot import bind_conditions, is_unknown
 
 __all__ = [
     "RobotState", "Position", "StepGraph", "SimStep", "Simulation", "DEFAULT_STEPS", "event_token", "parse_events",
@@ -55,24 +55,6 @@ RobotState = tuple[object, ...]
 def initial_state(domain: Domain, start: str) -> RobotState:
     """The domain's initial state with the location set to the start point."""
     return tuple(start if v.name == domain.location_variable else v.initial for v in domain.state)
-
-
-def bind_conditions(domain: Domain, name: str, args: tuple, conditions: dict) -> list[tuple[int, bool | str]]:
-    """The pre- or postconditions of action ``name`` called with ``args``, as (variable index, value): parameter
-    references are bound to the arguments; one bound to a hole (``when_receive(_)``: the item is not known) has
-    the unknown value."""
-    schema = domain.action(name)
-    index = {v.name: i for i, v in enumerate(domain.state)}
-    binding = {p.name: a for p, a in zip(schema.params, args)}
-    out = []
-    for var, value in conditions.items():
-        if isinstance(value, ParamRef):
-            bound = binding.get(value.param)
-            if bound is None:
-                continue
-            value = UNKNOWN if isinstance(bound, Hole) else bound.text if isinstance(bound, Speech) else bound
-        out.append((index[var], value))
-    return out
 
 
 def failed_preconditions(domain: Domain, action: GroundAction, state: RobotState) -> tuple[str, ...]:

@@ -21,7 +21,7 @@ from tabula.model import (
     World,
 )
 from tabula.model.world import entities_of_category
-from tabula.model.robot import UNKNOWN, StateValue
+from tabula.model.robot import StateValue, bind_conditions
 from tabula.sketch import Waypoints
 from tabula.synthesis.automation import check_insert, restrict
 from tabula.synthesis.constraints import constrain
@@ -213,18 +213,7 @@ def _trigger_effects(domain: Domain, trigger: ActionCall | None) -> tuple[tuple[
     """The trigger's postconditions as (variable index, value); one bound to a hole is unknown."""
     if trigger is None or trigger.action not in domain.actions_by_name:
         return ()
-    schema = domain.action(trigger.action)
-    variable = {v.name: i for i, v in enumerate(domain.state)}
-    binding = {p.name: a for p, a in zip(schema.params, trigger.args)}
-    effects: list[tuple[int, StateValue]] = []
-    for var, value in schema.postconditions.items():
-        if isinstance(value, ParamRef):
-            bound = binding.get(value.param)
-            if bound is None:
-                continue
-            value = UNKNOWN if isinstance(bound, Hole) else bound.text if isinstance(bound, Speech) else bound
-        effects.append((variable[var], value))
-    return tuple(effects)
+    return tuple(bind_conditions(domain, trigger.action, trigger.args, domain.action(trigger.action).postconditions))
 
 
 def _initial_state(
