@@ -99,6 +99,22 @@ def test_synthesis_never_goes_to_a_place_said_to_avoid(synthesize):
     assert result.code == 0 and not any("kitchen" in line for line in result.out[1:] if line.startswith("  ")), result.out  # [0]: the title
 
 
+@pytest.mark.parametrize("utterance, command", [
+    ("Take the toy to the chest but not through the hallway", "put(toy, chest)"),
+    ("Go to the kitchen, never via the hallway", "moveTo(kitchen)"),
+    ("Bring the groceries to the cabinets, not past the hallway", "put(groceries, cabinets)"),
+])
+def test_a_negated_path_without_a_verb_is_avoided_not_visited(run_cli, synthesize, utterance, command):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == [command] and not clause.get("detached")
+    assert [c["property"] for c in clause["constraints"]] == ["always !at(hallway)"]
+    result = synthesize("home", utterance, ["home base", "living room", "kitchen"])
+    steps = [line for line in result.out if line.startswith("  ")]
+    assert result.code == 0 and steps and not any("hallway" in line for line in steps), result.out
+    through = synthesize("home", utterance, ["home base", "hallway", "kitchen"])
+    assert through.code == 2 and "the spoken and the sketched intent disagree" in through.err[0], through.err
+
+
 def test_synthesis_of_stay_away_from_the_spill_does_not_visit_it(synthesize):
     result = synthesize("store", "Stay away from the spill", ["charging station", "entrance", "aisle_1"])
     assert result.code == 0 and not any("spill" in line or "aisle_3" in line for line in result.out[1:] if line.startswith("  ")), result.out

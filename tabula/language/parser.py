@@ -23,6 +23,7 @@ from tabula.language.entities import EntityIndex, EntityMatch
 from tabula.language.filling import best_filled
 from tabula.language.lexicon import Lexicon
 from tabula.language.order import Draft, order_constraints
+from tabula.language.paths import negated_paths
 from tabula.language.pronouns import Discourse, Mention, Pronouns
 from tabula.language.reading import Reading, VerbContext, VerbReader
 from tabula.language.tokens import Token, sentences, tokenize
@@ -116,7 +117,10 @@ class Parser:
             if reading.commands:
                 discourse.last_calls = reading.commands[-1].alternatives
             readings.append(reading)
-        return Draft(part, text, tuple(entities), readings=_greet_where_escorted(readings))
+        used = frozenset(e for r in readings for e in r.used)
+        avoided, taken, read = negated_paths(reader, entities, self._place, used)
+        return Draft(part, text, tuple(entities), readings=_greet_where_escorted(readings), constraints=avoided,
+                     quiet=taken, covered=read)
 
     def _event(self, reader: SentenceReader, part: Part, text: str, spoken: set[int]) -> Draft:
         """An event clause: its trigger (if its verb names one and is not negated) and what it covers."""
