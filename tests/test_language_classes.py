@@ -212,6 +212,20 @@ def test_or_makes_alternatives_of_one_command(run_cli):
     assert [a["args"]["destination"] for a in hint["alternatives"]] == ["kitchen", "garage"]
 
 
+@pytest.mark.parametrize("utterance, command, schedule", [
+    ("check on the person every 10 minutes", "moveTo(person)", "every 10 minutes"),
+    ("say hello every 5 minutes", "say(hello)", "every 5 minutes"),  # the speech stops before it
+    ("visit the kitchen each morning", "moveTo(kitchen)", "each morning"),
+    ("go to the garage every hour", "moveTo(garage)", "every hour"),
+])
+def test_a_schedule_is_reported_never_dropped(run_cli, synthesize, utterance, command, schedule):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == [command]
+    assert [(w["word"], w["reason"].startswith("is a schedule")) for w in clause["unused"]] == [(schedule, True)]
+    result = synthesize("home", utterance, ["home base", "hallway"])
+    assert result.code == 0 and any(f"'{schedule}' is a schedule" in line for line in result.err), result.err
+
+
 def test_a_count_past_the_limit_is_reported(run_cli):
     (clause,) = parsed(run_cli, "home", "say hello 50 times")
     assert calls(clause) == ["say(hello)"] and [w["word"] for w in clause["unused"]] == ["50 times"]

@@ -12,7 +12,11 @@ from typing import Protocol
 
 from tabula.language.words import COUNT_NOUNS, COUNT_WORDS, NUMBERS
 
-__all__ = ["Count", "count_at", "count_start", "find_count"]
+__all__ = ["Count", "count_at", "count_start", "find_count", "schedule_at", "find_schedules", "SCHEDULE_UNITS"]
+
+SCHEDULE_UNITS = frozenset({"second", "seconds", "minute", "minutes", "hour", "hours", "day", "days", "week", "weeks",
+                            "morning", "mornings", "evening", "evenings", "night", "nights"})
+"""Units of a schedule: "every 10 minutes", "each morning" (a schedule is not supported: it is reported)."""
 
 
 class _Words(Protocol):
@@ -47,8 +51,33 @@ def count_at(reader: _Words, i: int) -> Count | None:
     return None
 
 
+def schedule_at(reader: _Words, i: int) -> int | None:
+    """The end of a schedule starting at token ``i`` ("every 10 minutes", "every hour", "each morning"), or None."""
+    if reader.word(i) not in ("every", "each"):
+        return None
+    j = i + 1
+    if _number(reader.word(j)) is not None or reader.word(j) in ("other", "few"):
+        j += 1
+    return j + 1 if reader.word(j) in SCHEDULE_UNITS else None
+
+
+def find_schedules(reader: _Words, start: int, end: int) -> list[tuple[int, int]]:
+    """The schedules among tokens ``start`` to ``end``, as (start, end) token ranges."""
+    found = []
+    for i in range(start, end):
+        stop = schedule_at(reader, i)
+        if stop is not None and stop <= end:
+            found.append((i, stop))
+    return found
+
+
 def count_start(reader: _Words, start: int, end: int) -> int:
-    """Where a count ending the tokens ``start`` to ``end`` begins (``end`` when there is none)."""
+    """Where a count or a schedule ending the tokens ``start`` to ``end`` begins (``end`` when there is none):
+    unquoted speech stops before either ("say hello every 5 minutes" says "hello")."""
+    for length in (4, 3, 2):
+        i = end - length
+        if i > start and schedule_at(reader, i) == end:
+            return i
     for length in (2, 1):
         i = end - length
         if i > start:

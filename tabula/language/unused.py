@@ -20,6 +20,7 @@ from typing import Callable, Iterable, Sequence
 
 from tabula.model.hints import UnusedWord
 from tabula.language.clauses import Part, SentenceReader
+from tabula.language.counts import find_schedules
 from tabula.language.spans import DETERMINERS
 from tabula.language.words import ASPECT_VERBS, CLOSED_WORDS, LOCATIVE_PREPOSITIONS
 
@@ -127,6 +128,13 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
     """
     found: list[tuple[int, UnusedWord]] = list(reported)
     skip = covered | {k for k, _ in reported}
+    for i, stop in find_schedules(reader, part.start, part.end):
+        if i in skip:
+            continue  # inside quoted speech, or already reported
+        words = " ".join(reader.word(k) or "" for k in range(i, stop))
+        found.append((i, UnusedWord(word=words, kind="word", reason="is a schedule, which is not supported: the "
+                                    "program does it once (sketch a loop to repeat it)")))
+        skip = skip | set(range(i, stop))
     entity_starts = {e.start for e in reader.entities}
     loose = []
     for k in range(part.start, part.end):
