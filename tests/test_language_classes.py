@@ -206,6 +206,19 @@ def test_coordination_counts_and_pronouns(run_cli, domain, utterance, expected):
     assert calls(clause) == expected
 
 
+@pytest.mark.parametrize("utterance, expected", [
+    ("put the groceries in the cabinets and the toy in the chest", ["put(groceries, cabinets)", "put(toy, chest)"]),
+    ("take the groceries to the cabinets and the toy to the chest", ["put(groceries, cabinets)", "put(toy, chest)"]),
+    ("take the groceries and the toy to the chest", ["put(groceries, chest)", "put(toy, chest)"]),
+])
+def test_each_coordinated_item_goes_to_its_own_place(run_cli, synthesize, utterance, expected):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected and not clause.get("detached")
+    result = synthesize("home", utterance, ["home base", "garage", "kitchen", "living room"])
+    text = "\n".join(result.out)
+    assert result.code == 0 and all(c in text for c in expected), result.out
+
+
 def test_or_makes_alternatives_of_one_command(run_cli):
     (clause,) = parsed(run_cli, "home", "go to the kitchen or the garage")
     (hint,) = clause["commands"]

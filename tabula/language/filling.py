@@ -9,6 +9,7 @@ is dropped (speech is never invented). Of the filled actions, those using the mo
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -17,7 +18,7 @@ from tabula.model.hints import ActionCall, Argument, Hole, Speech
 from tabula.language.entities import EntityMatch
 from tabula.language.pronouns import Pronouns
 
-__all__ = ["Filled", "fill", "best_filled", "substitute"]
+__all__ = ["Filled", "fill", "best_filled", "substitute", "substitute_pair"]
 
 
 @dataclass(frozen=True)
@@ -73,14 +74,31 @@ def _untold(domain: Domain, filled: Filled) -> int:
 
 def substitute(domain: Domain, filled: Filled, other: EntityMatch) -> ActionCall | None:
     """``filled`` with ``other`` in place of the latest earlier entity whose parameter ``other`` fits."""
+    found = _substituted(domain, filled, other)
+    return found.call if found is not None else None
+
+
+def substitute_pair(domain: Domain, filled: Filled, other: EntityMatch, own: Sequence[EntityMatch]) -> ActionCall | None:
+    """:func:`substitute` for ``other``, then each of ``own`` (the entities said after ``other``, before the next
+    coordinated one) in place of the earlier entity it fits: "put X in A and Y in B" -> ``put(Y, B)``."""
+    found = _substituted(domain, filled, other)
+    if found is None:
+        return None
+    for entity in own:
+        found = _substituted(domain, found, entity, exclude=other) or found
+    return found.call
+
+
+def _substituted(domain: Domain, filled: Filled, other: EntityMatch, exclude: EntityMatch | None = None) -> Filled | None:
+    """``filled`` with ``other`` in the slot of the latest earlier entity (not ``exclude``) whose parameter it fits."""
     schema = domain.action(filled.call.action)
     best: int | None = None
     for n, (param, slot) in enumerate(zip(schema.params, filled.slots)):
-        if slot is not None and slot.start < other.start and param.category in other.categories:
+        if slot is not None and slot != exclude and slot.start < other.start and param.category in other.categories:
             if best is None or slot.start > filled.slots[best].start:  # type: ignore[union-attr]
                 best = n
     if best is None:
         return None
-    args = list(filled.call.args)
-    args[best] = other.name
-    return ActionCall(action=filled.call.action, args=tuple(args))
+    args, slots = list(filled.call.args), list(filled.slots)
+    args[best], slots[best] = other.name, other
+    return dataclasses.replace(filled, call=ActionCall(action=filled.call.action, args=tuple(args)), slots=tuple(slots))

@@ -25,7 +25,7 @@ from tabula.model.hints import ActionCall, CommandHint, Constraint, Hole, Speech
 from tabula.language.clauses import Part, SentenceReader, Verb
 from tabula.language.counts import find_count
 from tabula.language.entities import EntityMatch
-from tabula.language.filling import Filled, best_filled, substitute
+from tabula.language.filling import Filled, best_filled, substitute_pair
 from tabula.language.lexicon import Lexicon
 from tabula.language.pronouns import Pronouns
 from tabula.language.questions import direct_speech
@@ -250,6 +250,23 @@ class VerbReader:
         return Reading(commands=found.hints, used=frozenset(found.used), tokens=ctx.verb_tokens, rule=found.rule,
                        moves=(to.name,) if found.rule == "escort" else ())
 
+    def _deliveries(self, ctx: VerbContext, to: EntityMatch, joined: list[SpanEntity]) -> list[tuple[EntityMatch, EntityMatch]]:
+        """The other items of a delivery and where each goes: an item said before the destination goes there
+        ("take the sign and the basket to the stockroom"), one said after it to its own destination ("... and
+        the toy to the chest"); an item after it with none of its own is left out (detached)."""
+        items = [s.entity for s in joined if s.role == "and"]
+        out = []
+        for n, other in enumerate(items):
+            if other.start < to.start:
+                out.append((other, to))
+                continue
+            nxt = items[n + 1].start if n + 1 < len(items) else 1 << 30
+            own = [e for e in ctx.entities if other.end <= e.start < nxt and ctx.reader.word(
+                lead_index(ctx.reader, e.start, ctx.verb.index, frozenset({"back"}))) in DESTINATION_PREPOSITIONS]
+            if own:
+                out.append((other, own[0]))
+        return out
+
     def _role_of(self, ctx: VerbContext, phrase: str, item: EntityMatch, to: EntityMatch,
                  joined: list[SpanEntity]) -> RoleReading | None:
         """The first role rule that fits the verb and the categories of its object."""
@@ -257,10 +274,10 @@ class VerbReader:
         if {phrase, base} & DELIVERY_VERBS:
             found = self.roles.delivery(item, to, ctx.previous)
             if found is not None:
-                for other in (s.entity for s in joined if s.role == "and" and s.entity.start < to.start):
-                    more = self.roles.delivery(other, to, ())
+                for other, dest in self._deliveries(ctx, to, joined):
+                    more = self.roles.delivery(other, dest, ())
                     if more is not None:
-                        found = RoleReading(found.hints + more.hints, found.used + (other,), found.rule)
+                        found = RoleReading(found.hints + more.hints, found.used + (other, dest), found.rule)
                 return found
         if base in ESCORT_VERBS:
             found = self.roles.escort(item, to)
@@ -298,18 +315,23 @@ class VerbReader:
         filled = best_filled(self.domain, self.command_actions(ctx.verb), args, speech, ctx.pronouns)
         if not filled:
             return Reading()
-        hints, used = self._coordinated(filled, joined)
+        hints, used = self._coordinated(filled, joined, args)
         tokens = ctx.verb_tokens
         if ctx.verb.speech is not None and any(isinstance(a, Speech) for f in filled for a in f.call.args):
             tokens |= frozenset(range(ctx.verb.speech.start, ctx.verb.speech.end))
         return Reading(commands=hints, used=frozenset(used), tokens=tokens, moves=self._moves(hints))
 
-    def _coordinated(self, filled: list[Filled], joined: list[SpanEntity]) -> tuple[tuple[CommandHint, ...], set]:
-        """One more command per *and*-coordinated entity, one more alternative per *or*-coordinated one."""
+    def _coordinated(self, filled: list[Filled], joined: list[SpanEntity],
+                     args: Sequence[EntityMatch] = ()) -> tuple[tuple[CommandHint, ...], set]:
+        """One more command per *and*-coordinated entity, one more alternative per *or*-coordinated one. An
+        *and*-coordinated entity takes the unused arguments said after it as its own ("put the groceries in the
+        cabinets and the toy in the chest": the toy goes to the chest)."""
         hints = [CommandHint(alternatives=tuple(f.call for f in filled))]
         used = {e for f in filled for e in f.used}
-        for s in joined:
-            calls = _unique(c for c in (substitute(self.domain, f, s.entity) for f in filled) if c is not None)
+        for n, s in enumerate(joined):
+            nxt = joined[n + 1].entity.start if n + 1 < len(joined) else 1 << 30
+            own = [e for e in args if s.entity.start < e.start < nxt and e not in used] if s.role == "and" else []
+            calls = _unique(c for c in (substitute_pair(self.domain, f, s.entity, own) for f in filled) if c is not None)
             if not calls:
                 continue
             if s.role == "or":
@@ -317,6 +339,7 @@ class VerbReader:
             else:
                 hints.append(CommandHint(alternatives=calls))
             used.add(s.entity)
+            used |= {e for e in own if any(e.name in c.args for c in calls)}
         return tuple(hints), used
 
     def _moves(self, hints: Sequence[CommandHint]) -> tuple[str, ...]:
