@@ -120,7 +120,11 @@ def test_nesting_within_the_limit_is_read(write_case, run_cli):
      "extend one another"),
     ({"a.json": {"name": "a", "extends": 5}}, "domain.extends"),
     ({"a.json": {"name": "a", "extends": "../../tabula/domains/home"}}, "unknown domain"),
-], ids=["two-cycle", "self", "too-long-chain", "not-a-string", "shipped-name-with-a-path"])
+    ({"a.json": {"name": "a", "extends": "home", "catalog": [{"name": ["x"], "categories": ["grabbable"]}]}},
+     "domain.catalog[0].name"),
+    ({"a.json": {"name": "a", "extends": "home", "actions": [{"name": {"a": 1}}]}}, ".name: Input should be a valid string"),
+], ids=["two-cycle", "self", "too-long-chain", "not-a-string", "shipped-name-with-a-path", "catalog-name-a-list",
+        "action-name-an-object"])
 def test_extends_cycles_and_chains(domains, needle, tmp_path, write_case, run_cli):
     for name, content in domains.items():
         (tmp_path / name).write_text(json.dumps(content))

@@ -305,14 +305,21 @@ def merged_catalog(child: list, parent: list) -> list:
     """A child domain's catalog merged into its parent's (docs/formats.md, "extends"): the child's entries
     first, in its order, then the parent's entries the child does not name, in the parent's order. A child
     entry replaces the parent's entry of the same name (its categories are the child's)."""
-    named = {e.get("name") for e in child if isinstance(e, dict)}
+    named = {_entry_name(e) for e in child}
     return [*child, *(e for e in parent if e["name"] not in named)]
 
 
 def merged_actions(child: list, parent: list) -> list:
     """A child domain's actions merged into its parent's: a child action replaces the parent's action of that
     name where it stands (domain order, the tie-breaking order, is kept); the child's other actions follow."""
-    given = {a.get("name"): a for a in child if isinstance(a, dict)}
+    given = {_entry_name(a): a for a in child if _entry_name(a) is not None}
     kept = [given.get(a["name"], a) for a in parent]
     parents = {a["name"] for a in parent}
-    return [*kept, *(a for a in child if not isinstance(a, dict) or a.get("name") not in parents)]
+    return [*kept, *(a for a in child if _entry_name(a) is None or _entry_name(a) not in parents)]
+
+
+def _entry_name(entry: object) -> str | None:
+    """The name of a raw catalog or action entry, when it is an entry with a string name (anything else is left
+    for validation to reject, naming the field)."""
+    name = entry.get("name") if isinstance(entry, dict) else None
+    return name if isinstance(name, str) else None
