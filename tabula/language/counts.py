@@ -74,7 +74,7 @@ def find_schedules(reader: _Words, start: int, end: int) -> list[tuple[int, int]
 def count_start(reader: _Words, start: int, end: int) -> int:
     """Where a count or a schedule ending the tokens ``start`` to ``end`` begins (``end`` when there is none):
     unquoted speech stops before either ("say hello every 5 minutes" says "hello")."""
-    for length in (4, 3, 2):
+    for length in (3, 2):  # "every 10 minutes", "every hour"
         i = end - length
         if i > start and schedule_at(reader, i) == end:
             return i

@@ -177,7 +177,7 @@ class Driver:
                     run.hint(incumbent.literals(enc))
             if self.lower > 0:
                 enc.formula.linear(enc.cost_terms, self.lower, None)
-            status, best = run.minimize(self._objective(enc, incumbent), self.remaining())
+            status, best = run.minimize(self._objective_fixing_known_cost(enc, incumbent), self.remaining())
             self.calls += 1
             logger.debug("%s: N=%d %s cost=%s length=%s %.1fms", self.name, N, status.value, best and best.cost,
                          best and best.length, 1000 * (time.perf_counter() - started))
@@ -199,7 +199,7 @@ class Driver:
             N = min(need, 2 * N)  # a cheaper trace at a larger bound may lower the bound again
             incumbent = _cheaper(best, incumbent)
 
-    def _objective(self, enc: Encoding, incumbent: Solution | None) -> list[tuple[int, int]]:
+    def _objective_fixing_known_cost(self, enc: Encoding, incumbent: Solution | None) -> list[tuple[int, int]]:
         """What the bound loop minimises: ``cost * M + length``; once an admissible trace costs no more than
         the proven lower bound, its cost is the optimum, so the cost is fixed there and only the length is
         minimised (the same optimum; a far smaller objective for the solver to prove)."""
