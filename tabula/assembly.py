@@ -14,7 +14,7 @@ and the recording synthesized again. Patrol constraints are checked on the whole
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import TYPE_CHECKING, Mapping, Sequence
 
 from tabula.model import Constraint, Domain, World, WorldObject
 from tabula.model.program import START, Program
@@ -22,10 +22,11 @@ from tabula.model.robot import StateValue, merge_values
 from tabula.program.simulate import StepGraph
 from tabula.synthesis.constraints import within, world_avoid_regions
 from tabula.verify.configs import ConfigGraph
-from tabula.verify.ltl import Always, Atom, Counterexample, Eventually, Not, Property, check_property
-from tabula.verify.report import constraint_property, patrol_formula
 from tabula.verify.safety import check_safety
 from tabula.verify.structure import check_structure
+
+if TYPE_CHECKING:
+    from tabula.verify.ltl import Counterexample
 
 __all__ = ["Start", "recording_start", "program_problem", "moved", "been_at", "constraint_breach", "liveness_breach"]
 
@@ -118,10 +119,15 @@ def _said(c: Constraint) -> str:
 
 def constraint_breach(configs: ConfigGraph, constraints: Sequence[Constraint], world: World | None) -> str | None:
     """The first of ``constraints`` (then the avoid regions of ``world``) some run breaks, in words, or None."""
+    avoid = world_avoid_regions(world) if world is not None else ()
+    if not constraints and not avoid:
+        return None
+    from tabula.verify.ltl import Always, Atom, Not, Property, check_property  # here: only constraints need LTL
+    from tabula.verify.report import constraint_property
+
     checks = [(constraint_property(c), f"the spoken constraint {_said(c)}") for c in constraints]
-    if world is not None:
-        checks += [(Property(f"always !at({r})", Always(Not(Atom("at", r, text=f"at({r})")))),
-                    f"the avoid region {r} (always !at({r}))") for r in world_avoid_regions(world)]
+    checks += [(Property(f"always !at({r})", Always(Not(Atom("at", r, text=f"at({r})")))),
+                f"the avoid region {r} (always !at({r}))") for r in avoid]
     for prop, what in checks:
         if check_property(configs, prop, world).counterexample is not None:
             return f"a run breaks {what}"
@@ -150,7 +156,7 @@ def been_at(program: Program | None, world: World, listening: Sequence[str], fir
     return tuple(found)
 
 
-def _stops_visiting(cx: Counterexample, place: str) -> str:
+def _stops_visiting(cx: "Counterexample", place: str) -> str:
     """How a run that breaks ``always eventually at(place)`` goes on forever, in words."""
     loop = cx.steps[cx.loop_start:]
     if any(st.position.kind == "wait" for st in loop):
@@ -162,6 +168,11 @@ def _stops_visiting(cx: Counterexample, place: str) -> str:
 def liveness_breach(program: Program, domain: Domain, constraints: Sequence[Constraint],
                     world: World | None) -> str | None:
     """Why ``program`` breaks the first patrol constraint it breaks — and what to sketch — or None."""
+    if not any(c.kind == "patrol" for c in constraints):
+        return None
+    from tabula.verify.ltl import Always, Atom, Eventually, Property, check_property  # here: only patrols need LTL
+    from tabula.verify.report import patrol_formula
+
     configs = None
     for c in (c for c in constraints if c.kind == "patrol"):
         for place in c.places:

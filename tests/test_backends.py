@@ -442,3 +442,85 @@ def test_an_object_the_first_move_creates_at_the_start_point_is_free_at_a_later_
     r = results["astar"]
     assert r.cost.total == 5 and evaluate(p, r.trace).created == (("countertop", "kitchen"), ("groceries", "kitchen"))
     assert str(r.trace).startswith("moveTo(countertop) put(toy, countertop) moveTo(kitchen)")
+
+
+# ---------------------------------------------------------------- floors and the level-by-level search
+
+
+def _root_bounds(problem):
+    from tabula.synthesis.search.bounds import Bounds
+    from tabula.synthesis.search.space import Space
+    from tabula.synthesis.search.tables import Tables
+
+    tables = Tables(problem)
+    return Bounds(tables).evaluate(Space(tables).root())
+
+
+def _assert_floors_hold(problem, result):
+    """The floors the bound loop hands the solvers: the root cost bound is at most the optimum, and when
+    the optimum equals it, the root length bound is at most the optimal trace's length."""
+    cost, length = _root_bounds(problem)
+    assert cost <= result.cost.total
+    if cost == result.cost.total:
+        assert length <= len(result.trace.actions)
+
+
+@pytest.mark.parametrize("example", reference_examples(), ids=lambda e: e.id)
+def test_the_floors_hold_on_reference_recordings(example):
+    result = AStarBackend().solve(example.problem)
+    assert result.status is Status.optimal
+    _assert_floors_hold(example.problem, result)
+
+
+@settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems(max_hints=2, events=True))
+def test_the_floors_hold_on_generated_problems(p):
+    result = AStarBackend(node_limit=20_000, time_limit=5).solve(p)
+    assume(result.status is Status.optimal)
+    _assert_floors_hold(p, result)
+
+
+@pytest.mark.parametrize("example", reference_examples(), ids=lambda e: e.id)
+def test_z3_with_the_floors_gives_astars_trace(example):
+    """Z3 as configured by default (floors from the exact search, level-by-level probes) against A*."""
+    ref = AStarBackend(time_limit=20).solve(example.problem)
+    z3 = get_backend("z3").solve(example.problem)
+    assert z3.status is Status.optimal and (z3.trace, z3.cost) == (ref.trace, ref.cost)
+
+
+def test_objective_weights_order_the_sum_as_the_levels():
+    from tabula.synthesis.bounded.pb import Objective
+
+    enc = get_backend("cpsat").new_run(_t1(), analyse(_t1()), 4, False).encoding
+    objective = enc.objective(2, 5)
+    M = enc.max_length + 1
+    assert objective.weights == (M, 1) and objective.floors == (2, 5)
+    assert objective.weighted() == [(c * M, lit) for c, lit in enc.cost_terms] + list(enc.length_terms)
+    assert Objective.single([(3, 7)]).weighted() == [(3, 7)]
+
+
+def test_z3_meets_a_tight_floor_in_one_probe_and_finds_the_optimum_without_one():
+    from tabula.synthesis.bounded.pb import Objective
+
+    problem = _t1()
+    optimum = AStarBackend().solve(problem)
+    answers = {}
+    for floors in ((optimum.cost.total, len(optimum.trace.actions)), (None, None)):
+        run = get_backend("z3").new_run(problem, analyse(problem), 4, False)
+        enc = run.encoding
+        objective = Objective(tuple(enc.objective().levels), enc.objective().weights, floors)
+        status, solution = run.minimize(objective, 10)
+        assert status is Status.optimal
+        answers[floors] = (solution.cost, solution.length, run.objective_bound, run.probes)
+    tight, none = answers.values()
+    assert tight[:3] == none[:3] == (optimum.cost.total, len(optimum.trace.actions), optimum.cost.total)
+    # at most one probe per level, each at its floor, and each bound declared once
+    assert tight[3] <= 4
+
+
+@pytest.mark.parametrize("floor, value, step, probe", [(0, 10, 1, 9), (0, 10, 4, 6), (0, 10, 16, 0), (3, 10, 0, 6),
+                                                       (9, 10, 0, 9)])
+def test_the_next_probe_steps_down_then_bisects(floor, value, step, probe):
+    from tabula.synthesis.backends.z3 import _next_probe
+
+    assert _next_probe(floor, value, step) == probe

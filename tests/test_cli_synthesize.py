@@ -130,3 +130,19 @@ def test_examples_run_from_another_directory(tmp_path, monkeypatch, capsys):
     code, out, err = run(capsys, "synthesize", EXAMPLES_DIR / "spill.json")
     assert code == 0, err
     assert "branch 2 from beverages_section" in out
+
+
+def test_a_plain_synthesis_imports_neither_networkx_nor_scipy():
+    """Cold start: what `tabula synthesize` needs and nothing more (networkx serves `tabula verify`'s
+    property checks, scipy nothing of Tabula's; each would add a large share to every synthesis)."""
+    script = (
+        "import contextlib, io, sys\n"
+        "from tabula.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()) as out:\n"
+        f"    code = main(['synthesize', {str(EXAMPLES_DIR / 'groceries.json')!r}])\n"
+        "assert code == 0 and 'put(groceries, cabinets)' in out.getvalue(), out.getvalue()\n"
+        "print(sorted(m for m in ('networkx', 'scipy', 'ortools', 'z3') if m in sys.modules))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"

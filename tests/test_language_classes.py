@@ -219,6 +219,33 @@ def test_each_coordinated_item_goes_to_its_own_place(run_cli, synthesize, uttera
     assert result.code == 0 and all(c in text for c in expected), result.out
 
 
+@pytest.mark.parametrize("utterance, expected, detached, dropped", [
+    # the fridge is no place of the world: the groceries are never put in the toy's place instead
+    ("put the groceries in the fridge and the toy in the chest", ["put(toy, chest)"], ["groceries"], "groceries"),
+    ("put the groceries in the fridge and the toy in the cabinets", ["put(toy, cabinets)"], ["groceries"], "groceries"),
+    ("put the groceries and the toy in the fridge", [], ["groceries", "toy"], None),
+    # take X to an unknown place: take is read as grab, the unknown place is reported
+    ("take the groceries to the fridge and the toy to the chest", ["grab(groceries)", "grab(toy)"], ["chest"], None),
+])
+def test_an_unknown_place_of_one_coordinated_item_is_never_filled_with_anothers(run_cli, utterance, expected, detached,
+                                                                                 dropped):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected and clause.get("detached", []) == detached
+    (report,) = clause["unused"]
+    assert (report["word"], report["kind"]) == ("fridge", "place")
+    if dropped:
+        assert report["reason"].endswith(f"'put' was not done for {dropped}")
+
+
+def test_the_program_never_puts_an_item_in_another_items_place(synthesize):
+    result = synthesize("home", "put the groceries in the fridge and the toy in the chest",
+                        ["home base", "garage", "kitchen", "living room"])
+    text = "\n".join(result.out)
+    assert result.code == 0 and "put(toy, chest)" in text and "put(groceries, chest)" not in text, result.out
+    assert any("'fridge' is no place of the world or the catalog: 'put' was not done for groceries" in line
+               for line in result.err), result.err
+
+
 def test_or_makes_alternatives_of_one_command(run_cli):
     (clause,) = parsed(run_cli, "home", "go to the kitchen or the garage")
     (hint,) = clause["commands"]

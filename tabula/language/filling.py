@@ -85,8 +85,21 @@ def substitute_pair(domain: Domain, filled: Filled, other: EntityMatch, own: Seq
     if found is None:
         return None
     for entity in own:
-        found = _substituted(domain, found, entity, exclude=other) or found
+        found = _substituted(domain, found, entity, exclude=other) or _into_hole(domain, found, entity) or found
     return found.call
+
+
+def _into_hole(domain: Domain, filled: Filled, entity: EntityMatch) -> Filled | None:
+    """``filled`` with ``entity`` in its first hole whose parameter it fits ("put X in the fridge and Y in B":
+    Y's copy of the command, whose place was left a hole, gets B)."""
+    schema = domain.action(filled.call.action)
+    for n, (param, arg) in enumerate(zip(schema.params, filled.call.args)):
+        if isinstance(arg, Hole) and not param.is_speech and param.category in entity.categories:
+            args, slots = list(filled.call.args), list(filled.slots)
+            args[n], slots[n] = entity.name, entity
+            return dataclasses.replace(filled, call=ActionCall(action=filled.call.action, args=tuple(args)),
+                                       slots=tuple(slots))
+    return None
 
 
 def _substituted(domain: Domain, filled: Filled, other: EntityMatch, exclude: EntityMatch | None = None) -> Filled | None:

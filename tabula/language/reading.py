@@ -239,7 +239,7 @@ class VerbReader:
         if not ({phrase, v.base} & (DELIVERY_VERBS | ESCORT_VERBS | NARRATIVE_DELIVERY_VERBS)):
             return None
         direct = self._direct(ctx, args)
-        to = self._destination(ctx, args, direct)
+        to = self._destination(ctx, self._first_item_args(ctx, args, joined), direct)
         if len(direct) == 2 and to is None and v.base in _GIVE_VERBS and "person" in direct[0].categories:
             to, direct = direct[0], direct[1:]
         if not direct or to is None:
@@ -312,7 +312,8 @@ class VerbReader:
             found = self.roles.greeting(said, greeting)
             if found is not None:
                 return Reading(commands=found.hints, tokens=ctx.verb_tokens, rule="greeting")
-        filled = best_filled(self.domain, self.command_actions(ctx.verb), args, speech, ctx.pronouns)
+        filled = best_filled(self.domain, self.command_actions(ctx.verb), self._first_item_args(ctx, args, joined),
+                             speech, ctx.pronouns)
         if not filled:
             return Reading()
         hints, used = self._coordinated(filled, joined, args)
@@ -320,6 +321,15 @@ class VerbReader:
         if ctx.verb.speech is not None and any(isinstance(a, Speech) for f in filled for a in f.call.args):
             tokens |= frozenset(range(ctx.verb.speech.start, ctx.verb.speech.end))
         return Reading(commands=hints, used=frozenset(used), tokens=tokens, moves=self._moves(hints))
+
+    def _first_item_args(self, ctx: VerbContext, args: list[EntityMatch], joined: list[SpanEntity]) -> list[EntityMatch]:
+        """The arguments the first of *and*-coordinated items may take: all ("put X and Y in Z": Z is shared), but
+        only those before the first coordinated item when an argument phrase of unknown words stands there ("put
+        X in the fridge and Y in B": B is Y's alone, never X's in place of the fridge)."""
+        first = next((sp.entity.start for sp in joined if sp.role == "and"), None)
+        if first is None or not any(k < first for k, _ in self._unknown_objects(ctx)):
+            return args
+        return [e for e in args if e.start < first]
 
     def _coordinated(self, filled: list[Filled], joined: list[SpanEntity],
                      args: Sequence[EntityMatch] = ()) -> tuple[tuple[CommandHint, ...], set]:
@@ -452,8 +462,20 @@ class VerbReader:
         if not reports:
             return reading
         quiet = reading.quiet | ({wrong[0]} if wrong is not None else set())
+        kept = tuple(h for h in reading.commands if not self._has_hole(h))
+        if kept and wrong is None:  # coordinated items with places of their own: only those at the unknown word drop
+            dropped = [h for h in reading.commands if self._has_hole(h)]
+            items = _unique(a for h in dropped for c in h.alternatives for a in c.args[:1] if isinstance(a, str))
+            reports = tuple((k, w.model_copy(update={"reason": f"{w.reason} for {', '.join(items)}"})) for k, w in reports)
+            names = {a for h in kept for c in h.alternatives for a in c.args if isinstance(a, str)}
+            return replace(reading, commands=kept, used=frozenset(e for e in reading.used if e.name in names),
+                           moves=self._moves(kept), unused=reading.unused + reports)
         return replace(reading, commands=(), used=frozenset(), quiet=frozenset(quiet), moves=(),
                        unused=reading.unused + reports)
+
+    def _has_hole(self, hint: CommandHint) -> bool:
+        """True when an alternative of ``hint`` other than a move leaves a hole."""
+        return any(isinstance(a, Hole) for c in hint.alternatives if c.action != self.move for a in c.args)
 
     # ------------------------------------------------------------ negation
 

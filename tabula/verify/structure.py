@@ -22,7 +22,7 @@ from typing import Literal, Mapping, Sequence
 
 from tabula.model import World
 from tabula.model.program import START, Program, Transition
-from tabula.program.render import describe_event, to_networkx
+from tabula.program.render import describe_event
 
 __all__ = ["Finding", "check_structure", "declared_ends", "nondeterminism"]
 
@@ -64,6 +64,19 @@ def _outgoing(program: Program) -> dict[str, list[tuple[int, Transition]]]:
     for i, t in enumerate(program.transitions):
         out.setdefault(t.source, []).append((i, t))
     return out
+
+
+def _reachable(initial: str, outgoing: Mapping[str, Sequence[tuple[int, Transition]]]) -> set[str]:
+    """The states reachable from ``initial`` (itself included): a depth-first walk over the ways out (a
+    plain walk rather than networkx, whose import would double the cold start of every synthesis)."""
+    seen = {initial}
+    todo = [initial]
+    while todo:
+        for _, t in outgoing.get(todo.pop(), ()):
+            if t.target not in seen:
+                seen.add(t.target)
+                todo.append(t.target)
+    return seen
 
 
 def _branch_starts(program: Program, outgoing: dict[str, list[tuple[int, Transition]]]) -> dict[int, int]:
@@ -126,10 +139,8 @@ def check_structure(
     ``world`` enable the regions check; ``worlds`` gives, by recording, the world it saw (a branch sees where
     the program left the objects it moved) when that differs from ``world``."""
     findings: list[Finding] = []
-    import networkx as nx  # here: networkx is slow to import and only this check needs it
-
-    graph = to_networkx(program)
-    reachable = nx.descendants(graph, program.initial) | {program.initial}
+    outgoing = _outgoing(program)
+    reachable = _reachable(program.initial, outgoing)
     for s in program.states:
         if s.id not in reachable:
             findings.append(Finding("reachability", "error",
@@ -137,11 +148,11 @@ def check_structure(
                                     s.recording if s.recording >= 0 else None))
     ends = declared_ends(program)
     for s in program.states:
-        if graph.out_degree(s.id) == 0 and s.id not in ends and s.id != program.initial:
+        if not outgoing.get(s.id) and s.id not in ends and s.id != program.initial:
             findings.append(Finding("dead-end", "error",
                                     f"state {_name(program, s.id)} has no way out and is not the end of a recording",
                                     s.id, s.recording))
-    if graph.out_degree(program.initial) == 0:
+    if not outgoing.get(program.initial):
         findings.append(Finding("dead-end", "error", f"the {START} state has no way out: the program does nothing",
                                 program.initial))
     findings.extend(nondeterminism(program))

@@ -25,7 +25,7 @@ from tabula.synthesis.bounded.analysis import Analysis
 from tabula.synthesis.bounded.decode import Solution, decode
 from tabula.synthesis.bounded.driver import BoundedBackend
 from tabula.synthesis.bounded.encoding import Encoding
-from tabula.synthesis.bounded.pb import BaseSink, Formula, normalize
+from tabula.synthesis.bounded.pb import BaseSink, Formula, Objective, normalize
 from tabula.synthesis.limits import check_workers
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status
@@ -41,26 +41,35 @@ _INF = cp_model.INT_MAX
 class CpSatSink(BaseSink):
     """Writes the pseudo-Boolean model into a ``CpModel``."""
 
-    def __init__(self) -> None:
+    def __init__(self, *, named: bool = True) -> None:
         self.model = cp_model.CpModel()
         self.vars: list = [None]
+        self.negated: list = [None]
+        """``negated[v]`` is ``~vars[v]``, made once (CP-SAT makes a new object for each ``~``: making
+        them per clause took most of the time of writing a model)."""
+        self.named = named
 
     def new_var(self, var: int, name: str) -> None:
         assert var == len(self.vars)
-        self.vars.append(self.model.new_bool_var(name))
+        v = self.model.new_bool_var(name)
+        self.vars.append(v)
+        self.negated.append(~v)
 
     def lit(self, lit: int):
-        v = self.vars[abs(lit)]
-        return v if lit > 0 else ~v
+        return self.vars[lit] if lit > 0 else self.negated[-lit]
+
+    def _lits(self, lits: Sequence[int]) -> list:
+        vs, ns = self.vars, self.negated
+        return [vs[x] if x > 0 else ns[-x] for x in lits]
 
     def clause(self, lits: Sequence[int]) -> None:
-        self.model.add_bool_or([self.lit(x) for x in lits])
+        self.model.add_bool_or(self._lits(lits))
 
     def exactly_one(self, lits: Sequence[int]) -> None:
-        self.model.add_exactly_one([self.lit(x) for x in lits])
+        self.model.add_exactly_one(self._lits(lits))
 
     def at_most_one(self, lits: Sequence[int]) -> None:
-        self.model.add_at_most_one([self.lit(x) for x in lits])
+        self.model.add_at_most_one(self._lits(lits))
 
     def linear(self, terms, lo, hi) -> None:
         expr = cp_model.LinearExpr.weighted_sum([self.vars[x] for _, x in terms], [c for c, _ in terms])
@@ -84,8 +93,8 @@ class CpSatRun:
     caps_cost = True  # with the hint and the lower bound, the incumbent's cost as a cap: measured fastest
 
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
-                 workers: int, seed: int, deadline: float | None = None) -> None:
-        self.sink = CpSatSink()
+                 workers: int, seed: int, deadline: float | None = None, named: bool = False) -> None:
+        self.sink = CpSatSink(named=named)
         self.formula = Formula(self.sink, problem)
         self.formula.pool.deadline = deadline
         self.encoding = Encoding(problem, analysis, N, self.formula, relaxed=relaxed)
@@ -94,15 +103,21 @@ class CpSatRun:
         self.value = None
         self.objective_bound: int | None = None
 
-    def _solve(self, seconds: float) -> int:
+    def _solve(self, seconds: float, first_weight: int = 1) -> int:
         solver = cp_model.CpSolver()
         solver.parameters.num_workers = self.workers
         solver.parameters.random_seed = self.seed
         solver.parameters.max_time_in_seconds = seconds
-        solver.parameters.cp_model_presolve = False  # measured: presolve costs more than it saves here
+        # measured on the reference suite and the ladder: on these models presolve costs more than it saves, and
+        # so do the LP relaxation, symmetry detection and probing (without them: 0.6x the solve time on the suite,
+        # 16 instead of 12 of the 24 hardest rungs proved within 10 s)
+        solver.parameters.cp_model_presolve = False
+        solver.parameters.linearization_level = 0
+        solver.parameters.symmetry_level = 0
+        solver.parameters.cp_model_probing_level = 0
         status = solver.solve(self.sink.model)
         bounded = status not in (cp_model.INFEASIBLE, cp_model.MODEL_INVALID) and self.sink.model.has_objective()
-        self.objective_bound = math.floor(solver.best_objective_bound) if bounded else None
+        self.objective_bound = math.floor(solver.best_objective_bound) // first_weight if bounded else None
         if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             solution = list(solver.response_proto.solution)
             index = [None] + [v.index for v in self.sink.vars[1:]]
@@ -116,9 +131,12 @@ class CpSatRun:
         expr = cp_model.LinearExpr.weighted_sum([self.sink.vars[x] for _, x in norm], [c for c, _ in norm])
         self.sink.model.minimize(expr + offset)
 
-    def minimize(self, terms, seconds: float) -> tuple[Status, Solution | None]:
-        self._objective(terms)
-        status = _STATUS.get(self._solve(seconds), Status.timeout)
+    def minimize(self, objective: Objective, seconds: float) -> tuple[Status, Solution | None]:
+        """One solve of the weighted sum of the objective's levels (``objective_bound``: its proven bound,
+        divided by the first level's weight, is one on the first level, the later levels' sum being
+        non-negative and below that weight)."""
+        self._objective(objective.weighted())
+        status = _STATUS.get(self._solve(seconds, objective.weights[0]), Status.timeout)
         return status, decode(self.encoding, self.value) if self.value else None
 
     def satisfy(self, seconds: float) -> tuple[Status, Solution | None]:
@@ -137,7 +155,7 @@ class CpSatRun:
 
     def model_text(self) -> str:
         """The CP-SAT model with its objective ``cost * M + length``, in protobuf text format."""
-        self._objective(self.encoding.objective())
+        self._objective(self.encoding.objective().weighted())
         return str(self.sink.model.proto)
 
 

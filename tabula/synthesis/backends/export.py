@@ -121,7 +121,7 @@ def cpsat_text(problem: TraceProblem, N: int | None = None, *, title: str = "", 
         model.add_bool_or([x])
         model.add_bool_or([~x])
         return "\n".join(header) + f"\n# infeasible before encoding: {comment_text(analysis.reason)}\n" + str(model.proto)
-    run = CpSatRun(problem, analysis, N, False, workers=1, seed=0)
+    run = CpSatRun(problem, analysis, N, False, workers=1, seed=0, named=True)
     M = run.encoding.max_length + 1
     header.append(f"# objective = cost * {M} + length")
     return "\n".join(header) + "\n" + run.model_text()

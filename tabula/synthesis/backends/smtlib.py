@@ -35,24 +35,28 @@ def comment_text(text: str) -> str:
 class SmtLibSink(BaseSink):
     """Accumulates declarations and assertions as SMT-LIB 2 text."""
 
-    def __init__(self, *, dialect: str = "standard") -> None:
+    def __init__(self, *, dialect: str = "standard", named: bool = True) -> None:
         """``dialect="z3"`` writes cardinality and linear constraints with Z3's pseudo-Boolean
-        operators (``(_ pbeq ...)``, ``(_ at-most ...)``), which Z3 solves faster."""
+        operators (``(_ pbeq ...)``, ``(_ at-most ...)``), which Z3 solves faster. ``named=False``:
+        variables are ``x1``, ``x2``, ... (a solver's text, a fraction of the size to build and parse)."""
         self.z3 = dialect == "z3"
+        self.named = named
         self.names: list[str] = [""]
+        self.negated: list[str] = [""]  # "(not name)", made once per variable
         self.symbols: list[str] = [""]  # the names inside the bars, as Z3 reports them
         self.decls: list[str] = []
         self.body: list[str] = []
 
     def new_var(self, var: int, name: str) -> None:
         assert var == len(self.names)
-        sym = symbol(f"{name}#{var}")
+        sym = symbol(f"{name}#{var}") if self.named else f"x{var}"
         self.names.append(sym)
-        self.symbols.append(sym[1:-1])
+        self.negated.append(f"(not {sym})")
+        self.symbols.append(sym[1:-1] if self.named else sym)
         self.decls.append(f"(declare-const {sym} Bool)")
 
     def lit(self, lit: int) -> str:
-        return self.names[lit] if lit > 0 else f"(not {self.names[-lit]})"
+        return self.names[lit] if lit > 0 else self.negated[-lit]
 
     def comment(self, text: str) -> None:
         self.body.append(f"; {comment_text(text)}")
@@ -61,7 +65,8 @@ class SmtLibSink(BaseSink):
         if len(lits) == 1:
             self.body.append(f"(assert {self.lit(lits[0])})")
         else:
-            self.body.append(f"(assert (or {' '.join(self.lit(x) for x in lits)}))")
+            names, negated = self.names, self.negated
+            self.body.append(f"(assert (or {' '.join([names[x] if x > 0 else negated[-x] for x in lits])}))")
 
     def _count(self, lits: Sequence[int]) -> str:
         return "(+ " + " ".join(f"(ite {self.lit(x)} 1 0)" for x in lits) + ")"

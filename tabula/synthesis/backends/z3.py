@@ -1,18 +1,24 @@
 """Z3 backend: the bounded encoding (:mod:`tabula.synthesis.bounded`) solved by Z3.
 
-The pseudo-Boolean model is handed to Z3 as SMT-LIB 2 text in Z3's dialect (:mod:`.smtlib`:
+The pseudo-Boolean model is handed to one incremental Z3 solver for ``QF_FD`` (its SAT core with
+native cardinality and pseudo-Boolean constraints) as SMT-LIB 2 text in Z3's dialect (:mod:`.smtlib`:
 clauses, ``(_ pbeq ...)`` for one-hot rows and linear equalities, ``(_ at-most 1 ...)`` for distinct
-first visits) and parsed by Z3 itself, an order of magnitude faster than building the same terms
-through the Python API. The optimum is one ``z3.Optimize`` call over weighted soft constraints (a
-term ``c * x`` is the soft clause ``not x`` of weight ``c``): Z3's MaxSAT engine (MaxRes) proves
-the lower bound itself, which measured faster than iterating a bound on the cost or ``minimize``.
-It runs in a child process that is killed if it outlives its time limit (:mod:`.z3_child`), since
-``Optimize.check`` can ignore both its timeout and an interrupt.
-The tie-breaking phase asks one incremental ``QF_FD`` solver (only new constraints are parsed) for
-a lexicographically smaller trace until it answers ``unsat``.
+first visits), parsed by Z3 itself, an order of magnitude faster than building the same terms through
+the Python API; each later solve parses only the constraints added since.
 
-Variables are read back through the pool: each variable's symbol is derived from its key when it
-is declared, and a model's values are looked up by that symbol (never parsed back into a key).
+Minimising is a search on that solver (:meth:`Z3Run.minimize`): the first answer's trace is checked
+under its own literals as assumptions (propagation only) and becomes the incumbent; then each probe
+asks for a model with a smaller objective, the bound held by a fresh assumption, stepping down by 1,
+2, 4, ... and bisecting once a probe is refused. With the exact search's lower bound asserted, a
+first answer at the optimum is proved with one refused probe. Measured on the reference suite this
+is several times faster than Z3's MaxSAT engine (``Optimize``, MaxRes), which also ignored its
+timeout and interrupts and had to run in a child process. The tie-breaking phase asks the same
+solver for a lexicographically smaller trace until it answers ``unsat``. Every check runs under
+Z3's own timeout with a watchdog that interrupts the context past it.
+
+Variables are plain numbered symbols (``x1``, ``x2``, ...) declared through the pool, and a model's
+values are looked up by the symbol of each variable the decoder asks for (never parsed back into a
+key); the exported SMT-LIB file (:mod:`.export`) names them after their keys instead.
 
 Deterministic: ``random_seed = 0``; and the answer is the unique lexicographically smallest
 optimal trace anyway.
@@ -21,16 +27,16 @@ optimal trace anyway.
 from __future__ import annotations
 
 import threading
+import time
 
 import z3  # at module top: a missing package fails the import (registry)
 
 from tabula.synthesis.backends.smtlib import SmtLibSink
-from tabula.synthesis.backends.z3_child import optimize
 from tabula.synthesis.bounded.analysis import Analysis
 from tabula.synthesis.bounded.decode import Solution, decode
 from tabula.synthesis.bounded.driver import BoundedBackend
 from tabula.synthesis.bounded.encoding import Encoding
-from tabula.synthesis.bounded.pb import Formula, normalize
+from tabula.synthesis.bounded.pb import Formula, Objective, normalize
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status
 
@@ -40,7 +46,16 @@ WATCHDOG_GRACE = 0.25
 """Seconds past its own timeout after which a Z3 check is interrupted (Z3 does not always stop)."""
 
 
-def _check(solver, seconds: float) -> object:
+def _next_probe(floor: int, value: int, step: int) -> int:
+    """The bound of the next "anything cheaper?" probe, between ``floor`` (proved) and ``value - 1``:
+    ``value - step`` while no probe was refused (``step`` doubles after each success: a good hint is
+    proved in one step, a poor one is left in a few), the middle afterwards (``step`` 0)."""
+    if step:
+        return max(floor, value - step)
+    return (floor + value - 1) // 2
+
+
+def _check(solver, seconds: float, *assumptions) -> object:
     """``solver.check()`` under its own ``timeout`` of ``seconds``, with a watchdog that interrupts
     Z3's context if the check runs :data:`WATCHDOG_GRACE` seconds past it (it then answers unknown)."""
     solver.set("timeout", max(1, int(seconds * 1000)))
@@ -48,7 +63,7 @@ def _check(solver, seconds: float) -> object:
     timer.daemon = True
     timer.start()
     try:
-        return solver.check()
+        return solver.check(*assumptions)
     finally:
         timer.cancel()
 
@@ -57,66 +72,129 @@ class Z3Run:
     """One Z3 model of one problem at one bound, kept as SMT-LIB text that each solve parses (a
     :class:`~tabula.synthesis.bounded.driver.SolverRun`)."""
 
-    lex_by_search = True  # an incremental solver answers "anything smaller?" faster than Optimize
-    caps_cost = False  # a cost cap slows MaxRes down many times over (measured): the hint alone helps
+    lex_by_search = True  # "anything smaller?" is one more check on the same incremental solver
+    caps_cost = True  # an incumbent's cost as a cap: fewer models for the probes to step through
 
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
-                 seed: int, engine: str, deadline: float | None = None) -> None:
-        self.sink = SmtLibSink(dialect="z3")
+                 seed: int, deadline: float | None = None) -> None:
+        self.sink = SmtLibSink(dialect="z3", named=False)
         self.formula = Formula(self.sink, problem)
         self.formula.pool.deadline = deadline
         self.encoding = Encoding(problem, analysis, N, self.formula, relaxed=relaxed)
         self.seed = seed
-        self.engine = engine
         self.value = None
         self.solver: z3.Solver | None = None
         self.sent = (0, 0)  # declarations and assertions the incremental solver has
         self.hints: list[int] = []
-        self.objective_bound = None  # Z3's MaxSAT engine reports no bound here
+        self.objective_bound: int | None = None
+        self.probes = 0
 
-    def soft(self, terms) -> str:
-        """``minimize sum(c * x)`` as weighted soft clauses (the constant part dropped)."""
-        _, norm = normalize(terms)
-        names = self.sink.names
-        out = []
-        for c, x in norm:
-            if c > 0:
-                out.append(f"(assert-soft (not {names[x]}) :weight {c})")
+    def minimize(self, objective: Objective, seconds: float) -> tuple[Status, Solution | None]:
+        """Minimise the objective level by level on the incremental solver: a first model (the hint, when
+        it is one), then for each level "anything cheaper?" probes, each a bound on the level under a
+        fresh assumption (:meth:`_level`); a level's optimum is held, by assumption, while the next ones
+        are minimised."""
+        deadline = time.perf_counter() + seconds
+        self.objective_bound = None
+        status, best = self._hinted(seconds)
+        if status is not Status.feasible:
+            return status, None
+        held: list = []  # assumptions holding the levels minimised so far at their optimum
+        floored = True  # every level so far ended at its floor: the next floor holds
+        for n, (terms, floor) in enumerate(zip(objective.levels, objective.floors)):
+            offset, norm = normalize(terms)
+            proved, value, best = self._level(norm, offset, floor if floored else None, best, held, deadline)
+            floored = floored and floor is not None and value == floor
+            if n == 0:
+                self.objective_bound = proved
+            if proved < value:  # out of time
+                return Status.feasible, best
+            held.append(self._bound(norm, value - offset))
+        return Status.optimal, best
+
+    def _level(self, norm, offset: int, floor: int | None, best: Solution, held: list,
+               deadline: float) -> tuple[int, int, Solution]:
+        """Minimise ``offset + sum(c * x)`` from the current model: probe the proven ``floor`` first (a
+        tight floor is met in one step), then below the best value by 1, 2, 4, ... and, once a probe is
+        refused, bisect (:func:`_next_probe`). Returns the proved lower bound (equal to the value when
+        optimal), the best value and its trace."""
+        value = offset + sum(c for c, x in norm if self.value(x))
+        lowest = offset + sum(c for c, _ in norm if c < 0)  # no sum is below this
+        proved = lowest if floor is None else max(lowest, floor)
+        at_floor = floor is not None  # the first probe: the floor itself
+        step = 1
+        while proved < value:
+            probe = proved if at_floor else _next_probe(proved, value, step)
+            at_floor = False
+            answer = self._probe(norm, probe - offset, held, deadline)
+            if answer is None:
+                break
+            if answer:
+                value = offset + sum(c for c, x in norm if self.value(x))
+                best = decode(self.encoding, self.value)
+                step *= 2
             else:
-                out.append(f"(assert-soft {names[x]} :weight {-c})")
-        return "\n".join(out)
+                proved = probe + 1
+                step = 0  # from here on: bisect between what is proved and the best value
+        return proved, value, best
 
-    def minimize(self, terms, seconds: float) -> tuple[Status, Solution | None]:
-        """One optimisation, in a child process killed if it overruns (:mod:`.z3_child`)."""
-        names = self.sink.symbols
-        hints = [(names[abs(lit)], lit > 0) for lit in self.hints]
-        answer, values = optimize(self.sink.text() + self.soft(terms), names, seconds, seed=self.seed,
-                                  engine=self.engine, hints=hints)
-        if answer == "unsat":
-            self.value = None
-            return Status.infeasible, None
-        if values is None:
-            self.value = None
-            return Status.timeout, None
-        self.value = lambda var: bool(values[var])
-        return (Status.optimal if answer == "sat" else Status.feasible), decode(self.encoding, self.value)
+    def _hinted(self, seconds: float) -> tuple[Status, Solution | None]:
+        """A first model: the hint itself when it is one (checked under the hint's literals as
+        assumptions, which is propagation only), else any model."""
+        if self.hints:
+            solver = self._synced()
+            names = self.sink.symbols
+            assumed = [z3.Bool(names[lit]) if lit > 0 else z3.Not(z3.Bool(names[-lit])) for lit in self.hints]
+            if _check(solver, seconds, *assumed) == z3.sat:
+                self._read(solver.model())
+                return Status.feasible, decode(self.encoding, self.value)
+        return self.satisfy(seconds)
+
+    def _bound(self, norm, bound: int):
+        """A fresh assumption that implies ``sum(c * x) <= bound``."""
+        solver = self._synced()
+        self.probes += 1
+        guard = f"probe{self.probes}"
+        coefs = " ".join(str(c) for c, _ in norm)
+        xs = " ".join(self.sink.names[x] for _, x in norm)
+        solver.from_string(f"(declare-const {guard} Bool)\n(assert (=> {guard} ((_ pble {bound} {coefs}) {xs})))")
+        return z3.Bool(guard)
+
+    def _probe(self, norm, bound: int, held: list, deadline: float) -> bool | None:
+        """Is there a model with ``sum(c * x) <= bound`` (and the ``held`` assumptions)? True (its values in
+        :attr:`value`), False, or None when the time ran out."""
+        guard = self._bound(norm, bound)
+        seconds = deadline - time.perf_counter()
+        if seconds <= 0:
+            return None
+        answer = _check(self._synced(), seconds, guard, *held)
+        if answer == z3.sat:
+            self._read(self.solver.model())
+            return True
+        return False if answer == z3.unsat else None
 
     def satisfy(self, seconds: float) -> tuple[Status, Solution | None]:
         """Check the constraints so far with one incremental solver (only new text is parsed)."""
+        solver = self._synced()
+        self._warm(solver)
+        answer = _check(solver, seconds)
+        if answer == z3.sat:
+            self._read(solver.model())
+            return Status.feasible, decode(self.encoding, self.value)
+        self.value = None
+        return (Status.infeasible if answer == z3.unsat else Status.timeout), None
+
+    def _synced(self):
+        """The incremental solver, holding every constraint of the encoding so far (only new text is parsed)."""
         if self.solver is None:
             self.solver = z3.SolverFor("QF_FD")  # Booleans and pseudo-Boolean constraints: the SAT core
             self.solver.set("random_seed", self.seed)
         decls, body = self.sink.decls, self.sink.body
         d0, b0 = self.sent
-        self.solver.from_string("\n".join(decls[d0:] + body[b0:]))
-        self.sent = (len(decls), len(body))
-        self._warm(self.solver)
-        answer = _check(self.solver, seconds)
-        if answer == z3.sat:
-            self._read(self.solver.model())
-            return Status.feasible, decode(self.encoding, self.value)
-        self.value = None
-        return (Status.infeasible if answer == z3.unsat else Status.timeout), None
+        if (d0, b0) != (len(decls), len(body)):
+            self.solver.from_string("\n".join(decls[d0:] + body[b0:]))
+            self.sent = (len(decls), len(body))
+        return self.solver
 
     def hint(self, lits) -> None:
         """A warm start: the next checks start from these values (``set_initial_value``)."""
@@ -128,14 +206,16 @@ class Z3Run:
             solver.set_initial_value(z3.Bool(names[abs(lit)]), z3.BoolVal(lit > 0))
 
     def _read(self, model) -> None:
-        truth = {d.name(): z3.is_true(model[d]) for d in model.decls()}
+        """Values of the model, asked for one variable at a time (by its symbol) and remembered: decoding
+        reads a small part of the variables, and reading them all costs more than the check."""
+        truth: dict[int, bool] = {}
         names = self.sink.symbols
 
         def value(var: int) -> bool:
-            name = names[var]
-            if name not in truth:  # not in the model: ask it (eliminated variables, don't-cares)
-                truth[name] = z3.is_true(model.eval(z3.Bool(name), model_completion=True))
-            return truth[name]
+            found = truth.get(var)
+            if found is None:
+                found = truth[var] = z3.is_true(model.eval(z3.Bool(names[var]), model_completion=True))
+            return found
 
         self.value = value
 
@@ -145,11 +225,10 @@ class Z3Backend(BoundedBackend):
 
     name = "z3"
 
-    def __init__(self, *, time_limit: float = 60.0, seed: int = 0, engine: str = "", exact_bound: bool = True) -> None:
+    def __init__(self, *, time_limit: float = 60.0, seed: int = 0, exact_bound: bool = True) -> None:
         super().__init__(time_limit=time_limit, exact_bound=exact_bound)
         self.seed = seed
-        self.engine = engine
 
     def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool,
                 deadline: float | None = None) -> Z3Run:
-        return Z3Run(problem, analysis, N, relaxed, seed=self.seed, engine=self.engine, deadline=deadline)
+        return Z3Run(problem, analysis, N, relaxed, seed=self.seed, deadline=deadline)

@@ -22,12 +22,12 @@ from tabula.synthesis.backends.base import Answer, TimedBackend, unmet_requireme
 from tabula.synthesis.bounded.analysis import Analysis, analyse
 from tabula.synthesis.bounded.decode import Solution
 from tabula.synthesis.bounded.encoding import Encoding
-from tabula.synthesis.bounded.pb import OutOfTime, truth
+from tabula.synthesis.bounded.pb import Objective, OutOfTime, truth
 from tabula.synthesis.bounded.tiebreak import TieBreak
 from tabula.synthesis.checker import evaluate
 from tabula.synthesis.limits import check_time_limit
 from tabula.synthesis.search.beam import first_answer
-from tabula.synthesis.search.bounds import Bounds
+from tabula.synthesis.search.bounds import INF, Bounds
 from tabula.synthesis.search.space import Space
 from tabula.synthesis.search.tables import Tables
 from tabula.synthesis.problem import TraceProblem
@@ -41,12 +41,15 @@ BEAM_SHARE = 0.1
 """This share of the time limit (at least :data:`BEAM_FLOOR` seconds, at most half the limit) goes to
 the first answer at most."""
 
-BEAM_FLOOR = 0.25
+BEAM_FLOOR = 0.4
+"""Measured: the widest beam on the r12 c3 rung takes 0.2-0.3 s on a 2-core machine, and with a 1 s limit the
+first answer is what the solvers return there (a floor of 0.25 s left them 3 above the optimum in some runs)."""
 
 BEAM_WIDTHS = (1, 4, 16)
 """The first answer's beams, widest last, each run while the budget lasts and the best so far is above the
 lower bound (measured on the ladder: greedy is 1-3 above the optimum on open sketches with two or three
-commands, width 16 optimal on every rung within about 0.2 s)."""
+commands, width 16 optimal on every rung within about 0.2 s; stopping once a wider beam finds nothing
+cheaper saved 15% on the reference suite and left CP-SAT and Z3 1-3 above the optimum on those rungs)."""
 
 
 class SolverRun(Protocol):
@@ -63,9 +66,9 @@ class SolverRun(Protocol):
     """True: tie-break by asking for a lexicographically smaller trace until there is none
     (:meth:`satisfy`, suits incremental solvers); False: by minimising lexicographic weights."""
 
-    def minimize(self, terms: Sequence[tuple[int, int]], seconds: float) -> tuple[Status, Solution | None]:
-        """Minimise ``sum(c * lit)``: optimal, feasible (a model, not proved optimal), infeasible or
-        timeout (no model in time), and the best model."""
+    def minimize(self, objective: Objective, seconds: float) -> tuple[Status, Solution | None]:
+        """Minimise ``objective``'s levels in order: optimal, feasible (a model, not proved optimal),
+        infeasible or timeout (no model in time), and the best model."""
 
     def satisfy(self, seconds: float) -> tuple[Status, Solution | None]:
         """Any model of the constraints so far: feasible (found), infeasible or timeout."""
@@ -74,11 +77,11 @@ class SolverRun(Protocol):
         """Literals a good solution makes true (a solver may start its search from them)."""
 
     objective_bound: int | None
-    """After :meth:`minimize`: a proven lower bound on the objective, if the solver gives one."""
+    """After :meth:`minimize`: a proven lower bound on the objective's first level, if the solver gives one."""
 
     caps_cost: bool
-    """Whether an incumbent's cost is added as an upper bound (it speeds CP-SAT up many times over
-    and slows Z3's MaxSAT engine down as much, measured on the ladder)."""
+    """Whether an incumbent's cost is added as an upper bound (measured: it speeds CP-SAT up many times
+    over; Z3's search gets it too)."""
 
 
 SolverFactory = Callable[..., SolverRun]
@@ -109,6 +112,9 @@ class Driver:
         self.started = time.perf_counter()
         self.lower = 0
         """A proven lower bound on the optimal cost."""
+        self.root: tuple[int, int] | None = None
+        """The exact search's admissible bounds at the empty prefix: the cost, and the length of every
+        trace that costs no more than that (:meth:`Bounds.evaluate`), when ``exact_bound``."""
 
     def run(self) -> Answer:
         self.started = time.perf_counter()
@@ -140,7 +146,10 @@ class Driver:
         bound at the empty prefix (``self.lower``)."""
         tables = Tables(self.problem)
         if self.exact_bound:
-            self.lower = max(0, Bounds(tables).evaluate(Space(tables).root())[0])
+            cost, length = Bounds(tables).evaluate(Space(tables).root())
+            if cost < INF:
+                self.root = (max(0, cost), length)
+                self.lower = self.root[0]
         budget = max(BEAM_SHARE * self.time_limit, min(BEAM_FLOOR, 0.5 * self.time_limit))
         found = None
         for width in BEAM_WIDTHS:  # greedy first: cheap; wider while it may still pay
@@ -177,12 +186,14 @@ class Driver:
                     run.hint(incumbent.literals(enc))
             if self.lower > 0:
                 enc.formula.linear(enc.cost_terms, self.lower, None)
-            status, best = run.minimize(self._objective_fixing_known_cost(enc, incumbent), self.remaining())
+            objective = self._objective_fixing_known_cost(enc, incumbent)
+            status, best = run.minimize(objective, self.remaining())
             self.calls += 1
             logger.debug("%s: N=%d %s cost=%s length=%s %.1fms", self.name, N, status.value, best and best.cost,
                          best and best.length, 1000 * (time.perf_counter() - started))
             if status in (Status.timeout, Status.feasible):
-                return self._stopped(analysis, run, N, _cheaper(self._admissible(best), incumbent))
+                bounds_cost = objective.levels[0] is enc.cost_terms
+                return self._stopped(analysis, run if bounds_cost else None, N, _cheaper(self._admissible(best), incumbent))
             if status is Status.infeasible:
                 if N >= analysis.structural_bound:
                     if incumbent is not None:
@@ -199,14 +210,22 @@ class Driver:
             N = min(need, 2 * N)  # a cheaper trace at a larger bound may lower the bound again
             incumbent = _cheaper(best, incumbent)
 
-    def _objective_fixing_known_cost(self, enc: Encoding, incumbent: Solution | None) -> list[tuple[int, int]]:
-        """What the bound loop minimises: ``cost * M + length``; once an admissible trace costs no more than
-        the proven lower bound, its cost is the optimum, so the cost is fixed there and only the length is
-        minimised (the same optimum; a far smaller objective for the solver to prove)."""
+    def _objective_fixing_known_cost(self, enc: Encoding, incumbent: Solution | None) -> Objective:
+        """What the bound loop minimises: the cost, then the length (the cost's floor: the proven lower
+        bound); once an admissible trace costs no more than that bound, its cost is the optimum, so the cost
+        is fixed there and only the length is minimised (the same optimum; a far smaller objective to prove)."""
         if incumbent is None or incumbent.cost > self.lower or enc.relaxed:
-            return enc.objective()
+            return enc.objective(self.lower if self.lower > 0 else None, self._length_floor(self.lower))
         enc.formula.linear(enc.cost_terms, incumbent.cost, incumbent.cost)
-        return list(enc.length_terms)
+        # the length floor is only offered, not asserted: as a constraint it made CP-SAT 3x slower on r8 c1 loop
+        return Objective((tuple(enc.length_terms),), (1,), (self._length_floor(incumbent.cost),))
+
+    def _length_floor(self, cost: int) -> int | None:
+        """A proven lower bound on the length of the traces that cost ``cost``: the exact search's length
+        bound at the empty prefix, which holds for the traces that cost no more than its cost bound."""
+        if self.root is None or cost != self.root[0] or self.root[1] >= INF:
+            return None
+        return self.root[1]
 
     def _admissible(self, best: Solution | None) -> Solution | None:
         """A solver's trace from before a limit only if the checker admits it at its claimed cost
@@ -217,11 +236,11 @@ class Driver:
         return best if report.admissible and report.cost.total <= best.cost else None
 
     def _stopped(self, analysis: Analysis, run: SolverRun | None, N: int, best: Solution | None) -> Answer:
-        """Out of time in the bound loop: the best trace known and the lower bound proved so far."""
+        """Out of time in the bound loop: the best trace known and the lower bound proved so far (``run``: the
+        solver whose objective's first level was the cost, if any)."""
         bound = getattr(run, "objective_bound", None) if run is not None and run.encoding.bound == N else None
         if bound is not None:  # no trace within N costs less; longer ones cost at least lower_bound(n)
-            M = run.encoding.max_length + 1
-            self.lower = max(self.lower, min(bound // M, _beyond(analysis, N)))
+            self.lower = max(self.lower, min(bound, _beyond(analysis, N)))
         if best is None:
             return Answer(Status.timeout, reason="time limit reached before any trace was found", nodes=self.calls,
                           length_bound=N, lower_bound=self.lower)
@@ -230,7 +249,7 @@ class Driver:
     def _lex_by_weights(self, run: SolverRun, tie: TieBreak, best: Solution) -> tuple[Solution, bool]:
         for t0, t1 in tie.chunks():
             started = time.perf_counter()
-            status, better = run.minimize(tie.weights(t0, t1), self.remaining())
+            status, better = run.minimize(Objective.single(tie.weights(t0, t1)), self.remaining())
             self.calls += 1
             logger.debug("%s: lex [%d,%d) %s %.1fms", self.name, t0, t1, status.value,
                          1000 * (time.perf_counter() - started))

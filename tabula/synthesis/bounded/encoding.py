@@ -15,7 +15,7 @@ from typing import Sequence
 
 from tabula.synthesis.bounded import closure, cost, progress, state
 from tabula.synthesis.bounded.analysis import Analysis
-from tabula.synthesis.bounded.pb import END, FALSE, TRUE, Formula, K, Key, Terms
+from tabula.synthesis.bounded.pb import END, FALSE, TRUE, Formula, K, Key, Objective, Terms
 from tabula.synthesis.bounded.progress import Ladder
 from tabula.synthesis.problem import TraceProblem
 
@@ -238,16 +238,13 @@ class Encoding:
         """The longest representable trace: first visits, a rejoin move, every replay round."""
         return self.bound + 1 + self.analysis.rounds * self.bound
 
-    def objective_terms(self) -> list[tuple[int, int]]:
-        """``cost * M + length`` with ``M`` above every representable length."""
-        M = self.max_length + 1
-        return [(c * M, lit) for c, lit in self.cost_terms] + self.length_terms
-
-    def objective(self) -> list[tuple[int, int]]:
-        """What a solver minimises: ``cost * M + length``, or (relaxed) minus the requirements met."""
+    def objective(self, cost_floor: int | None = None, length_floor: int | None = None) -> Objective:
+        """What a solver minimises: the cost, then the length (``cost * M + length`` as one sum, ``M`` above
+        every representable length), or (relaxed) minus the requirements met. ``cost_floor``: a proven lower
+        bound on the cost; ``length_floor``: one on the length of the traces that cost ``cost_floor``."""
         if self.relaxed:
-            return [(-c, lit) for c, lit in self.progress_terms()]
-        return self.objective_terms()
+            return Objective.single([(-c, lit) for c, lit in self.progress_terms()])
+        return Objective((self.cost_terms, self.length_terms), (self.max_length + 1, 1), (cost_floor, length_floor))
 
     def progress_terms(self) -> Terms:
         """Requirements met after the first visits, waypoints first (for explanations)."""

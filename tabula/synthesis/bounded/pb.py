@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING, Iterable, Protocol, Sequence
 if TYPE_CHECKING:
     from tabula.synthesis.problem import TraceProblem
 
-__all__ = ["OutOfTime", "END", "TRUE", "FALSE", "Key", "K", "Sink", "BaseSink", "Pool", "Formula", "normalize", "truth"]
+__all__ = ["OutOfTime", "END", "TRUE", "FALSE", "Key", "K", "Objective", "Sink", "BaseSink", "Pool", "Formula", "normalize",
+           "truth"]
 
 END = -1
 """The candidate index of the padding symbol after the first visits."""
@@ -56,6 +57,30 @@ class Key:
         return f"{self.kind}[{','.join(parts)}]" if parts else self.kind
 
 
+@dataclass(frozen=True)
+class Objective:
+    """What a solver minimises: linear expressions in lexicographic order (the first matters most).
+
+    ``weights[i]`` multiplies level ``i`` in the single weighted sum of :meth:`weighted`, each weight above
+    every value the levels after it can take, so that the sum orders as the levels do (a solver with one
+    objective minimises that sum; a search may go level by level). ``floors[i]`` is a proven lower bound on
+    level ``i`` among the solutions whose earlier levels are at their floors, or None: a search may try it
+    first (and use it only while every earlier level ended at its floor)."""
+
+    levels: tuple[Terms, ...]
+    weights: tuple[int, ...]
+    floors: tuple[int | None, ...] = ()
+
+    @staticmethod
+    def single(terms: Terms) -> "Objective":
+        """One expression."""
+        return Objective((tuple(terms),), (1,), (None,))
+
+    def weighted(self) -> list[tuple[int, int]]:
+        """The single expression ``sum(weights[i] * levels[i])``."""
+        return [(w * c, lit) for w, level in zip(self.weights, self.levels) for c, lit in level]
+
+
 def K(kind: str, *args) -> Key:
     """The key of kind ``kind`` with indices ``args``: ``K("act", step, candidate)``."""
     return Key(kind, tuple(args))
@@ -63,6 +88,10 @@ def K(kind: str, *args) -> Key:
 
 class Sink(Protocol):
     """Where a :class:`Formula` writes its pseudo-Boolean model (CP-SAT, Z3, SMT-LIB text)."""
+
+    named: bool
+    """Whether the sink wants readable names (exported models); a solving sink gets ``""`` and
+    numbers its variables itself: names cost more to build than the rest of a declaration."""
 
     def new_var(self, var: int, name: str) -> None: ...
 
@@ -83,6 +112,8 @@ class Sink(Protocol):
 
 class BaseSink:
     """Defaults for the optional sink primitives."""
+
+    named = True
 
     def clause(self, lits: Sequence[int]) -> None:  # pragma: no cover - every sink defines it
         raise NotImplementedError
@@ -128,7 +159,7 @@ class Pool:
                 raise OutOfTime
             self._ids[key] = found
             self._keys.append(key)
-            self.sink.new_var(found, key.name(self.problem))
+            self.sink.new_var(found, key.name(self.problem) if self.sink.named else "")
         return found
 
     def get(self, key: Key) -> int | None:
