@@ -524,3 +524,19 @@ def test_the_next_probe_steps_down_then_bisects(floor, value, step, probe):
     from tabula.synthesis.backends.z3 import _next_probe
 
     assert _next_probe(floor, value, step) == probe
+
+
+@pytest.mark.parametrize("example", [e for e in reference_examples() if e.id.startswith(("T1_", "T29", "T21"))],
+                         ids=lambda e: e.id)
+def test_z3s_maxsat_fallback_gives_astars_trace(example, monkeypatch):
+    """With no time for the probes (and no floors, which a first answer may meet without a probe), the
+    minimisations go to Z3's MaxSAT engine in its child process."""
+    import tabula.synthesis.backends.z3 as z3_backend
+
+    monkeypatch.setattr(z3_backend, "PROBE_SHARE", 0.0)
+    calls = []
+    original = z3_backend.optimize
+    monkeypatch.setattr(z3_backend, "optimize", lambda *a, **k: calls.append(1) or original(*a, **k))
+    ref = AStarBackend().solve(example.problem)
+    result = get_backend("z3", exact_bound=False).solve(example.problem)
+    assert calls and result.status is Status.optimal and (result.trace, result.cost) == (ref.trace, ref.cost)

@@ -11,10 +11,12 @@ under its own literals as assumptions (propagation only) and becomes the incumbe
 asks for a model with a smaller objective, the bound held by a fresh assumption, stepping down by 1,
 2, 4, ... and bisecting once a probe is refused. With the exact search's lower bound asserted, a
 first answer at the optimum is proved with one refused probe. Measured on the reference suite this
-is several times faster than Z3's MaxSAT engine (``Optimize``, MaxRes), which also ignored its
-timeout and interrupts and had to run in a child process. The tie-breaking phase asks the same
-solver for a lexicographically smaller trace until it answers ``unsat``. Every check runs under
-Z3's own timeout with a watchdog that interrupts the context past it.
+is several times faster than Z3's MaxSAT engine (``Optimize``, MaxRes); MaxRes takes over only when
+the probes have not settled the objective within :data:`PROBE_SHARE` of the time (it proves lower
+bounds on heavily weighted sums far faster), in a child process, since it can ignore its timeout and
+interrupts (:mod:`.z3_child`). The tie-breaking phase asks the same solver for a lexicographically
+smaller trace until it answers ``unsat``. Every check runs under Z3's own timeout with a watchdog
+that interrupts the context past it.
 
 Variables are plain numbered symbols (``x1``, ``x2``, ...) declared through the pool, and a model's
 values are looked up by the symbol of each variable the decoder asks for (never parsed back into a
@@ -32,6 +34,7 @@ import time
 import z3  # at module top: a missing package fails the import (registry)
 
 from tabula.synthesis.backends.smtlib import SmtLibSink
+from tabula.synthesis.backends.z3_child import optimize
 from tabula.synthesis.bounded.analysis import Analysis
 from tabula.synthesis.bounded.decode import Solution, decode
 from tabula.synthesis.bounded.driver import BoundedBackend
@@ -44,6 +47,11 @@ __all__ = ["Z3Backend", "Z3Run", "WATCHDOG_GRACE"]
 
 WATCHDOG_GRACE = 0.25
 """Seconds past its own timeout after which a Z3 check is interrupted (Z3 does not always stop)."""
+
+PROBE_SHARE = 0.25
+"""The share of a minimisation's time the probes get before Z3's MaxSAT engine takes over (measured: the probes
+settle every reference recording and most rungs in a fraction of it; on a sum of penalties of 1000 a refusal
+just below the optimum ran past 17 s where MaxRes proves it)."""
 
 
 def _next_probe(floor: int, value: int, step: int) -> int:
@@ -73,7 +81,7 @@ class Z3Run:
     :class:`~tabula.synthesis.bounded.driver.SolverRun`)."""
 
     lex_by_search = True  # "anything smaller?" is one more check on the same incremental solver
-    caps_cost = True  # an incumbent's cost as a cap: fewer models for the probes to step through
+    caps_cost = False  # measured: a cost cap slows the MaxSAT engine down many times over; a probe is a cap anyway
 
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
                  seed: int, deadline: float | None = None) -> None:
@@ -99,25 +107,52 @@ class Z3Run:
         status, best = self._hinted(seconds)
         if status is not Status.feasible:
             return status, None
+        probing = time.perf_counter() + PROBE_SHARE * seconds
         held: list = []  # assumptions holding the levels minimised so far at their optimum
         floored = True  # every level so far ended at its floor: the next floor holds
         for n, (terms, floor) in enumerate(zip(objective.levels, objective.floors)):
             offset, norm = normalize(terms)
-            proved, value, best = self._level(norm, offset, floor if floored else None, best, held, deadline)
+            proved, value, best = self._level(norm, offset, floor if floored else None, best, held, probing)
             floored = floored and floor is not None and value == floor
             if n == 0:
                 self.objective_bound = proved
-            if proved < value:  # out of time
-                return Status.feasible, best
+            if proved < value:  # the probes ran out of their share of the time
+                return self._core_guided(objective, best, deadline)
             held.append(self._bound(norm, value - offset))
         return Status.optimal, best
+
+    def _core_guided(self, objective: Objective, best: Solution, deadline: float) -> tuple[Status, Solution | None]:
+        """The rest of the time to Z3's MaxSAT engine (MaxRes: core-guided, strong at proving lower bounds on
+        heavily weighted sums, where the probes were measured slow), over the weighted sum of the levels with the
+        best trace so far as initial values, in a child process killed if it overruns (:mod:`.z3_child`)."""
+        seconds = deadline - time.perf_counter()
+        if seconds <= 0.05:
+            return Status.feasible, best
+        names = self.sink.symbols
+        hints = [(names[abs(lit)], lit > 0) for lit in dict.fromkeys(best.literals(self.encoding)) if abs(lit) > 1]
+        answer, values = optimize(self.sink.text() + self._soft(objective.weighted()), names, seconds, seed=self.seed,
+                                  hints=hints)
+        if values is None:
+            return (Status.infeasible, None) if answer == "unsat" else (Status.feasible, best)
+        self.value = lambda var: bool(values[var])
+        found = decode(self.encoding, self.value)
+        if answer == "sat":
+            return Status.optimal, found
+        return Status.feasible, found if (found.cost, found.length) < (best.cost, best.length) else best
+
+    def _soft(self, terms) -> str:
+        """``minimize sum(c * x)`` as weighted soft clauses (the constant part dropped)."""
+        _, norm = normalize(terms)
+        names = self.sink.names
+        return "\n".join(f"(assert-soft (not {names[x]}) :weight {c})" if c > 0 else
+                         f"(assert-soft {names[x]} :weight {-c})" for c, x in norm)
 
     def _level(self, norm, offset: int, floor: int | None, best: Solution, held: list,
                deadline: float) -> tuple[int, int, Solution]:
         """Minimise ``offset + sum(c * x)`` from the current model: probe the proven ``floor`` first (a
-        tight floor is met in one step), then below the best value by 1, 2, 4, ... and, once a probe is
-        refused, bisect (:func:`_next_probe`). Returns the proved lower bound (equal to the value when
-        optimal), the best value and its trace."""
+        tight floor is met in one step), then below the best value by 1, 2, 4, ... and, once a probe other than
+        the floor's is refused, bisect (:func:`_next_probe`). Returns the proved lower bound (equal to the value
+        when optimal), the best value and its trace."""
         value = offset + sum(c for c, x in norm if self.value(x))
         lowest = offset + sum(c for c, _ in norm if c < 0)  # no sum is below this
         proved = lowest if floor is None else max(lowest, floor)
@@ -125,7 +160,6 @@ class Z3Run:
         step = 1
         while proved < value:
             probe = proved if at_floor else _next_probe(proved, value, step)
-            at_floor = False
             answer = self._probe(norm, probe - offset, held, deadline)
             if answer is None:
                 break
@@ -133,9 +167,12 @@ class Z3Run:
                 value = offset + sum(c for c, x in norm if self.value(x))
                 best = decode(self.encoding, self.value)
                 step *= 2
-            else:
+            elif not at_floor:
                 proved = probe + 1
                 step = 0  # from here on: bisect between what is proved and the best value
+            else:  # a refused floor: step down from the best value (bisecting from a loose floor took a dozen
+                proved = probe + 1  # refusals where one just below the best value settles it)
+            at_floor = False
         return proved, value, best
 
     def _hinted(self, seconds: float) -> tuple[Status, Solution | None]:
