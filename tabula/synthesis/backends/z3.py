@@ -48,6 +48,10 @@ __all__ = ["Z3Backend", "Z3Run", "WATCHDOG_GRACE"]
 WATCHDOG_GRACE = 0.25
 """Seconds past its own timeout after which a Z3 check is interrupted (Z3 does not always stop)."""
 
+MAXSAT_LEAST = 1.0
+"""Seconds the MaxSAT engine must have left to be started at all (measured: a child with half a second to go never
+answered on the ladder, and cost its start-up and grace period past the limit)."""
+
 PROBE_SHARE = 0.25
 """The share of a minimisation's time the probes get before Z3's MaxSAT engine takes over (measured: the probes
 settle every reference recording and most rungs in a fraction of it; on a sum of penalties of 1000 a refusal
@@ -107,7 +111,9 @@ class Z3Run:
         status, best = self._hinted(seconds)
         if status is not Status.feasible:
             return status, None
-        probing = time.perf_counter() + PROBE_SHARE * seconds
+        # the probes' share of the time, or all of it when what would be left is too short for the MaxSAT engine
+        hybrid = (1 - PROBE_SHARE) * seconds >= MAXSAT_LEAST
+        probing = time.perf_counter() + PROBE_SHARE * seconds if hybrid else deadline
         held: list = []  # assumptions holding the levels minimised so far at their optimum
         floored = True  # every level so far ended at its floor: the next floor holds
         for n, (terms, floor) in enumerate(zip(objective.levels, objective.floors)):
@@ -126,7 +132,7 @@ class Z3Run:
         heavily weighted sums, where the probes were measured slow), over the weighted sum of the levels with the
         best trace so far as initial values, in a child process killed if it overruns (:mod:`.z3_child`)."""
         seconds = deadline - time.perf_counter()
-        if seconds <= 0.05:
+        if seconds < MAXSAT_LEAST:
             return Status.feasible, best
         names = self.sink.symbols
         hints = [(names[abs(lit)], lit > 0) for lit in dict.fromkeys(best.literals(self.encoding)) if abs(lit) > 1]
