@@ -95,10 +95,7 @@ def _into_hole(domain: Domain, filled: Filled, entity: EntityMatch) -> Filled | 
     schema = domain.action(filled.call.action)
     for n, (param, arg) in enumerate(zip(schema.params, filled.call.args)):
         if isinstance(arg, Hole) and not param.is_speech and param.category in entity.categories:
-            args, slots = list(filled.call.args), list(filled.slots)
-            args[n], slots[n] = entity.name, entity
-            return dataclasses.replace(filled, call=ActionCall(action=filled.call.action, args=tuple(args)),
-                                       slots=tuple(slots))
+            return _placed(filled, n, entity)
     return None
 
 
@@ -110,8 +107,11 @@ def _substituted(domain: Domain, filled: Filled, other: EntityMatch, exclude: En
         if slot is not None and slot != exclude and slot.start < other.start and param.category in other.categories:
             if best is None or slot.start > filled.slots[best].start:  # type: ignore[union-attr]
                 best = n
-    if best is None:
-        return None
+    return None if best is None else _placed(filled, best, other)
+
+
+def _placed(filled: Filled, n: int, entity: EntityMatch) -> Filled:
+    """``filled`` with ``entity`` as its ``n``-th argument."""
     args, slots = list(filled.call.args), list(filled.slots)
-    args[best], slots[best] = other.name, other
+    args[n], slots[n] = entity.name, entity
     return dataclasses.replace(filled, call=ActionCall(action=filled.call.action, args=tuple(args)), slots=tuple(slots))

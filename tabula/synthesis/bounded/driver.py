@@ -218,7 +218,7 @@ class Driver:
             return enc.objective(self.lower if self.lower > 0 else None, self._length_floor(self.lower))
         enc.formula.linear(enc.cost_terms, incumbent.cost, incumbent.cost)
         # the length floor is only offered, not asserted: as a constraint it made CP-SAT 3x slower on r8 c1 loop
-        return Objective((tuple(enc.length_terms),), (1,), (self._length_floor(incumbent.cost),))
+        return Objective.single(enc.length_terms, self._length_floor(incumbent.cost))
 
     def _length_floor(self, cost: int) -> int | None:
         """A proven lower bound on the length of the traces that cost ``cost``: the exact search's length

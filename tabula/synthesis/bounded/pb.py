@@ -72,9 +72,9 @@ class Objective:
     floors: tuple[int | None, ...] = ()
 
     @staticmethod
-    def single(terms: Terms) -> "Objective":
-        """One expression."""
-        return Objective((tuple(terms),), (1,), (None,))
+    def single(terms: Terms, floor: int | None = None) -> "Objective":
+        """One expression (with a proven lower bound, if known)."""
+        return Objective((tuple(terms),), (1,), (floor,))
 
     def weighted(self) -> list[tuple[int, int]]:
         """The single expression ``sum(weights[i] * levels[i])``."""
