@@ -224,8 +224,9 @@ def test_each_coordinated_item_goes_to_its_own_place(run_cli, synthesize, uttera
     ("put the groceries in the fridge and the toy in the chest", ["put(toy, chest)"], ["groceries"], "groceries"),
     ("put the groceries in the fridge and the toy in the cabinets", ["put(toy, cabinets)"], ["groceries"], "groceries"),
     ("put the groceries and the toy in the fridge", [], ["groceries", "toy"], None),
-    # take X to an unknown place: take is read as grab, the unknown place is reported
-    ("take the groceries to the fridge and the toy to the chest", ["grab(groceries)", "grab(toy)"], ["chest"], None),
+    # take X to an unknown place: take is read as grab (as it is alone), the toy still goes to its own chest
+    ("take the groceries to the fridge and the toy to the chest", ["grab(groceries)", "put(toy, chest)"], [], None),
+    ("take the groceries to the fridge", ["grab(groceries)"], [], None),
 ])
 def test_an_unknown_place_of_one_coordinated_item_is_never_filled_with_anothers(run_cli, utterance, expected, detached,
                                                                                  dropped):
@@ -244,6 +245,15 @@ def test_the_program_never_puts_an_item_in_another_items_place(synthesize):
     assert result.code == 0 and "put(toy, chest)" in text and "put(groceries, chest)" not in text, result.out
     assert any("'fridge' is no place of the world or the catalog: 'put' was not done for groceries" in line
                for line in result.err), result.err
+
+
+def test_a_later_item_is_delivered_to_its_own_place_when_the_first_items_is_unknown(synthesize):
+    result = synthesize("home", "take the groceries to the fridge and the toy to the chest",
+                        ["home base", "garage", "kitchen", "living room"])
+    text = "\n".join(result.out)
+    assert result.code == 0 and "grab(groceries)" in text and "put(toy, chest)" in text, result.out
+    assert "put(groceries, chest)" not in text, result.out  # (the robot may set the groceries down to free its hands)
+    assert any("'fridge' is no place of the world or the catalog" in line for line in result.err), result.err
 
 
 def test_or_makes_alternatives_of_one_command(run_cli):

@@ -239,7 +239,10 @@ class VerbReader:
         if not ({phrase, v.base} & (DELIVERY_VERBS | ESCORT_VERBS | NARRATIVE_DELIVERY_VERBS)):
             return None
         direct = self._direct(ctx, args)
-        to = self._destination(ctx, self._first_item_args(ctx, args, joined), direct)
+        first_args = self._first_item_args(ctx, args, joined)
+        to = self._destination(ctx, first_args, direct)
+        if to is None and len(first_args) < len(args) and {phrase, v.base} & DELIVERY_VERBS:
+            return self._unknown_first_destination(ctx, first_args, joined)
         if len(direct) == 2 and to is None and v.base in _GIVE_VERBS and "person" in direct[0].categories:
             to, direct = direct[0], direct[1:]
         if not direct or to is None:
@@ -260,12 +263,34 @@ class VerbReader:
             if other.start < to.start:
                 out.append((other, to))
                 continue
-            nxt = items[n + 1].start if n + 1 < len(items) else 1 << 30
-            own = [e for e in ctx.entities if other.end <= e.start < nxt and ctx.reader.word(
-                lead_index(ctx.reader, e.start, ctx.verb.index, frozenset({"back"}))) in DESTINATION_PREPOSITIONS]
-            if own:
-                out.append((other, own[0]))
+            own = self._own_destination(ctx, items, n)
+            if own is not None:
+                out.append((other, own))
         return out
+
+    def _own_destination(self, ctx: VerbContext, items: Sequence[EntityMatch], n: int) -> EntityMatch | None:
+        """The destination said right after the coordinated item ``items[n]`` (before the next item), if any."""
+        nxt = items[n + 1].start if n + 1 < len(items) else 1 << 30
+        return next((e for e in ctx.entities if items[n].end <= e.start < nxt and ctx.reader.word(
+            lead_index(ctx.reader, e.start, ctx.verb.index, frozenset({"back"}))) in DESTINATION_PREPOSITIONS), None)
+
+    def _unknown_first_destination(self, ctx: VerbContext, first_args: list[EntityMatch],
+                                   joined: list[SpanEntity]) -> Reading:
+        """A delivery whose first item's destination is no known place ("take the groceries to the fridge and the
+        toy to the chest"): the first item is read as the verb would be without that place (take the groceries:
+        grab them; the unknown place is reported), and each later item with a destination of its own is delivered
+        there (put the toy in the chest), never to the unknown place nor to another item's."""
+        items = [s.entity for s in joined if s.role == "and"]
+        cut = items[0].start
+        reading = self._plain(ctx, first_args, [s for s in joined if s.entity.start < cut])
+        hints, used = list(reading.commands), set(reading.used)
+        for n, other in enumerate(items):
+            dest = self._own_destination(ctx, items, n)
+            found = self.roles.delivery(other, dest, ()) if dest is not None else None
+            if found is not None:
+                hints += found.hints
+                used |= {other, dest}
+        return replace(reading, commands=tuple(hints), used=frozenset(used))
 
     def _role_of(self, ctx: VerbContext, phrase: str, item: EntityMatch, to: EntityMatch,
                  joined: list[SpanEntity]) -> RoleReading | None:

@@ -110,11 +110,13 @@ class CpSatRun:
         solver.parameters.max_time_in_seconds = seconds
         # measured on the reference suite and the ladder: on these models presolve costs more than it saves, and
         # so do the LP relaxation, symmetry detection and probing (without them: 0.6x the solve time on the suite,
-        # 16 instead of 12 of the 24 hardest rungs proved within 10 s)
+        # 16 instead of 12 of the 24 hardest rungs proved within 10 s), and the SAT inprocessing between restarts
+        # (without it: 0.58x the solve time on the suite, 31 of the 36 rungs proved within 10 s either way)
         solver.parameters.cp_model_presolve = False
         solver.parameters.linearization_level = 0
         solver.parameters.symmetry_level = 0
         solver.parameters.cp_model_probing_level = 0
+        solver.parameters.use_sat_inprocessing = False
         status = solver.solve(self.sink.model)
         bounded = status not in (cp_model.INFEASIBLE, cp_model.MODEL_INVALID) and self.sink.model.has_objective()
         self.objective_bound = math.floor(solver.best_objective_bound) // first_weight if bounded else None

@@ -32,6 +32,7 @@ import threading
 import time
 
 import z3  # at module top: a missing package fails the import (registry)
+from z3 import z3core
 
 from tabula.synthesis.backends.smtlib import SmtLibSink
 from tabula.synthesis.backends.z3_child import optimize
@@ -100,6 +101,9 @@ class Z3Run:
         self.hints: list[int] = []
         self.objective_bound: int | None = None
         self.probes = 0
+        self._bools: dict[int, z3.BoolRef] = {}
+        """``_bools[var]``: the Z3 constant of variable ``var``, made once (making one per lookup cost more
+        than the lookup itself)."""
 
     def minimize(self, objective: Objective, seconds: float) -> tuple[Status, Solution | None]:
         """Minimise the objective level by level on the incremental solver: a first model (the hint, when
@@ -186,8 +190,7 @@ class Z3Run:
         assumptions, which is propagation only), else any model."""
         if self.hints:
             solver = self._synced()
-            names = self.sink.symbols
-            assumed = [z3.Bool(names[lit]) if lit > 0 else z3.Not(z3.Bool(names[-lit])) for lit in self.hints]
+            assumed = [self._bool(lit) if lit > 0 else z3.Not(self._bool(-lit)) for lit in self.hints]
             if _check(solver, seconds, *assumed) == z3.sat:
                 self._read(solver.model())
                 return Status.feasible, decode(self.encoding, self.value)
@@ -244,20 +247,31 @@ class Z3Run:
         self.hints = [lit for lit in dict.fromkeys(lits) if abs(lit) > 1]
 
     def _warm(self, solver) -> None:
-        names = self.sink.symbols
         for lit in self.hints:
-            solver.set_initial_value(z3.Bool(names[abs(lit)]), z3.BoolVal(lit > 0))
+            solver.set_initial_value(self._bool(abs(lit)), z3.BoolVal(lit > 0))
+
+    def _bool(self, var: int) -> z3.BoolRef:
+        """The Z3 constant of variable ``var`` (by its symbol), made on first use."""
+        found = self._bools.get(var)
+        if found is None:
+            found = self._bools[var] = z3.Bool(self.sink.symbols[var])
+        return found
 
     def _read(self, model) -> None:
-        """Values of the model, asked for one variable at a time (by its symbol) and remembered: decoding
-        reads a small part of the variables, and reading them all costs more than the check."""
+        """Values of the model, asked for one variable at a time and remembered: decoding reads a small part of
+        the variables, and reading them all costs more than the check. Each lookup is one evaluation through
+        Z3's C API (completing the model: an unassigned variable is false); the Python layer's ``eval`` and
+        ``is_true`` wrap the answer in objects, which took seven times as long."""
         truth: dict[int, bool] = {}
-        names = self.sink.symbols
+        ctx, ref = model.ctx.ref(), model.model
 
         def value(var: int) -> bool:
             found = truth.get(var)
             if found is None:
-                found = truth[var] = z3.is_true(model.eval(z3.Bool(names[var]), model_completion=True))
+                out = (z3.Ast * 1)()
+                if not z3core.Z3_model_eval(ctx, ref, self._bool(var).as_ast(), True, out):
+                    raise z3.Z3Exception("failed to evaluate a variable in the model")  # pragma: no cover
+                found = truth[var] = z3core.Z3_get_bool_value(ctx, out[0]) == z3.Z3_L_TRUE
             return found
 
         self.value = value
