@@ -488,6 +488,31 @@ def test_z3_with_the_floors_gives_astars_trace(example):
     assert z3.status is Status.optimal and (z3.trace, z3.cost) == (ref.trace, ref.cost)
 
 
+@pytest.mark.parametrize("name", ["cpsat", "z3"])
+def test_a_first_answer_at_both_floors_goes_straight_to_the_tie_break(name, caplog):
+    """On the reference recordings whose first answer costs the root cost bound and is as long as the root
+    length bound, no bound-loop solve runs (only the tie-break's), and the answer is still A*'s; on the others the
+    bound loop runs."""
+    shortcut = 0
+    for example in reference_examples():
+        caplog.clear()
+        with caplog.at_level("DEBUG", logger="tabula.synthesis.bounded.driver"):
+            result = get_backend(name).solve(example.problem)
+        messages = [r.getMessage() for r in caplog.records]
+        ref = AStarBackend().solve(example.problem)
+        assert result.status is ref.status
+        if ref.status is not Status.optimal:
+            continue
+        assert (result.trace, result.cost) == (ref.trace, ref.cost)
+        floors = any("meets the floors" in m for m in messages)
+        solves = [m for m in messages if m.startswith(f"{name}: N=") and "meets the floors" not in m]
+        assert floors != bool(solves), messages  # either the floors settle it or the bound loop solves
+        if floors:
+            shortcut += 1
+            assert (ref.cost.total, len(ref.trace.actions)) == _root_bounds(example.problem)
+    assert shortcut >= 5
+
+
 def test_objective_weights_order_the_sum_as_the_levels():
     from tabula.synthesis.bounded.pb import Objective
 

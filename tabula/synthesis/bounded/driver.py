@@ -122,7 +122,7 @@ class Driver:
         if analysis.reason:
             return Answer(Status.infeasible, reason=analysis.reason, nodes=self.calls)
         first = self._first_answer()
-        settled = self._bound_loop(analysis, first)
+        settled = self._at_the_floors(analysis, first) or self._bound_loop(analysis, first)
         if isinstance(settled, Answer):
             return settled
         run, best = settled.run, settled.best
@@ -167,6 +167,8 @@ class Driver:
     def _bound_loop(self, analysis: Analysis, incumbent: Solution | None) -> Answer | _Settled:
         """Solve at growing bounds until the optimum at ``N`` is proved the optimum over all lengths."""
         N = analysis.initial_bound()
+        if incumbent is not None:  # room for the first answer: the hint fits, and the first model is feasible
+            N = max(N, min(len(incumbent.prefix), analysis.structural_bound))
         built: tuple[int, float] | None = None  # the last bound and how long its model took to build
         run = None
         while True:
@@ -209,6 +211,25 @@ class Driver:
                 return _Settled(run, best, N)
             N = min(need, 2 * N)  # a cheaper trace at a larger bound may lower the bound again
             incumbent = _cheaper(best, incumbent)
+
+    def _at_the_floors(self, analysis: Analysis, first: Solution | None) -> _Settled | None:
+        """The first answer, settled without a solve when it meets both of the exact search's floors: it costs the
+        proven lower bound, so no trace is cheaper, and its length is the proven least length of the traces that
+        cost that much, so none as cheap is shorter. The tie-break then runs at the loop's first bound, or at the
+        least bound the settling rules allow if that is more: every trace that costs that much has at most
+        ``cost_bound`` first-visit positions (within the structural bound), and every trace as long has at most its
+        length. (Measured: at exactly that least bound CP-SAT's tie-break on the r12 c1 rung ran past 10 s where with
+        the first bound's slack it takes 0.4 s.)"""
+        if first is None or self.root is None or (first.cost, first.length) != self.root or first.cost > self.lower:
+            return None
+        N = max(analysis.initial_bound(), min(first.length, analysis.cost_bound(first.cost)))
+        try:
+            run = self.factory(self.problem, analysis, N, False, deadline=self.started + self.time_limit)
+        except OutOfTime:
+            return None
+        logger.debug("%s: N=%d the first answer meets the floors: cost=%d length=%d", self.name, N, first.cost,
+                     first.length)
+        return _Settled(run, first, N)
 
     def _objective_fixing_known_cost(self, enc: Encoding, incumbent: Solution | None) -> Objective:
         """What the bound loop minimises: the cost, then the length (the cost's floor: the proven lower
