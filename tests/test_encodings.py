@@ -403,3 +403,94 @@ def test_regenerating_encodings_rewrites_exactly_the_stale_files(tmp_path, monke
     assert regen.regenerate(tmp_path, False) == [stale]
     assert stale.read_text(encoding="utf-8") == (ENCODINGS / stale.name).read_text(encoding="utf-8")
     assert regen.regenerate(tmp_path, True) == []
+
+
+# ---------------------------------------------------------------- the CP-SAT model, written as proto text
+
+
+class _ApiSink:
+    """A reference sink writing the same primitives through CP-SAT's Python API, object by object."""
+
+    named = True
+
+    def __init__(self) -> None:
+        from ortools.sat.python import cp_model
+
+        self.cp_model = cp_model
+        self.model = cp_model.CpModel()
+        self.vars = [None]
+
+    def new_var(self, var, name):
+        self.vars.append(self.model.new_bool_var(name))
+
+    def _lits(self, lits):
+        return [self.vars[x] if x > 0 else ~self.vars[-x] for x in lits]
+
+    def clause(self, lits):
+        self.model.add_bool_or(self._lits(lits))
+
+    def exactly_one(self, lits):
+        self.model.add_exactly_one(self._lits(lits))
+
+    def at_most_one(self, lits):
+        self.model.add_at_most_one(self._lits(lits))
+
+    def linear(self, terms, lo, hi):
+        inf = self.cp_model.INT_MAX
+        expr = self.cp_model.LinearExpr.weighted_sum([self.vars[x] for _, x in terms], [c for c, _ in terms])
+        self.model.add_linear_constraint(expr, -inf if lo is None else lo, inf if hi is None else hi)
+
+    def shape(self, rows):
+        kinds = []
+        for i, (_, action, end) in enumerate(rows):
+            kind = self.model.new_int_var(0, 2, f"kind[{i}]")
+            self.model.add(kind == self.vars[action] + 2 * self.vars[end])
+            kinds.append(kind)
+        self.model.add_automaton(kinds, 0, [1, 2], [(0, 0, 1), (0, 2, 2), (1, 0, 1), (1, 1, 1), (1, 2, 2), (2, 2, 2)])
+
+    def comment(self, text):
+        pass
+
+
+def _cases_for_the_proto_text():
+    from tabula.bench import ladder_problem
+
+    return [(e.id, e.problem) for e in reference_examples()] + [
+        (f"r{r} c{c} {'loop' if loop else 'open'}", ladder_problem(r, c, loop)) for r, c, loop in
+        ((4, 2, True), (6, 3, False), (6, 1, True))]
+
+
+@pytest.mark.parametrize("name, problem", _cases_for_the_proto_text(), ids=lambda x: x if isinstance(x, str) else "")
+def test_the_cpsat_model_written_as_text_is_the_one_the_api_writes(name, problem):
+    """The CP-SAT sink writes protobuf text in bulk; the model it builds (variables, names, constraints,
+    objective and hint, all in order) is exactly the one CP-SAT's Python API builds from the same primitives."""
+    pytest.importorskip("ortools")
+    from tabula.synthesis.backends.cpsat import CpSatSink
+    from tabula.synthesis.bounded.encoding import Encoding
+    from tabula.synthesis.bounded.pb import normalize
+    from tabula.synthesis.bounded.tiebreak import TieBreak
+
+    analysis = analyse(problem)
+    if analysis.reason:
+        pytest.skip("infeasible before encoding: no model")
+    N = analysis.initial_bound()
+    models = []
+    for sink in (CpSatSink(named=True), _ApiSink()):
+        enc = Encoding(problem, analysis, N, Formula(sink, problem))
+        enc.formula.linear(enc.cost_terms, 1, None)
+        TieBreak(enc, N).require_smaller([0] * N)
+        offset, norm = normalize(enc.objective().weighted())
+        hint = [enc.act(i, END) for i in range(N)] + [-enc.lasso]
+        if isinstance(sink, CpSatSink):
+            sink.minimize(norm, offset)
+            sink.hint(hint)
+            models.append(str(sink.flush().proto))
+        else:
+            cp = sink.cp_model
+            sink.model.minimize(cp.LinearExpr.weighted_sum([sink.vars[x] for _, x in norm], [c for c, _ in norm]) + offset)
+            for lit in dict.fromkeys(hint):
+                if abs(lit) > 1:
+                    sink.model.add_hint(sink.vars[abs(lit)], lit > 0)
+            models.append(str(sink.model.proto))
+    assert models[0] == models[1]
+    assert "bool_or" in models[0] and "objective" in models[0] and "solution_hint" in models[0]

@@ -8,6 +8,8 @@ of the tie-breaking phase) are linear constraints; the shape of a trace (a move 
 and actions, then END to the last position) is an ``AddAutomaton`` over each position's kind. The
 objective ``cost * M + length`` is minimised exactly; the tie-breaking phase minimises
 lexicographic weights over the whole trace in the same model (with the optimum as a solution hint).
+The model is written as the protobuf text of exactly those messages and parsed by the proto in bulk
+(:class:`CpSatSink`; a test checks it equals the model the Python API builds from the same primitives).
 
 Deterministic by default: one worker, ``random_seed = 0``; ``workers`` (``--workers``) lets CP-SAT
 run a portfolio of several, whose timing varies, while the answer is the unique lexicographically
@@ -39,51 +41,104 @@ _INF = cp_model.INT_MAX
 
 
 class CpSatSink(BaseSink):
-    """Writes the pseudo-Boolean model into a ``CpModel``."""
+    """Writes the pseudo-Boolean model into a ``CpModel``'s proto, as protobuf text merged in before each solve.
+
+    Each primitive becomes the text of the message CP-SAT's Python API would build for it (variables in order,
+    literals as proto indices, linear terms sorted by variable), parsed by the proto in C++ in one go: the API
+    made a Python object per variable and per literal, which took most of the time of writing a model. Only
+    numbers reach the text; readable names (``named``, for the exported file) are set through the proto."""
 
     def __init__(self, *, named: bool = True) -> None:
         self.model = cp_model.CpModel()
-        self.vars: list = [None]
-        self.negated: list = [None]
-        """``negated[v]`` is ``~vars[v]``, made once (CP-SAT makes a new object for each ``~``: making
-        them per clause took most of the time of writing a model)."""
+        self.index: list[int] = [-1]
+        """``index[v]``: the proto index of variable ``v`` (the shape's integer variables come in between)."""
         self.named = named
+        self._count = 0  # variables in the proto, written or pending
+        self._pending: list[str] = []
+        self._names: list[tuple[int, str]] = []
 
     def new_var(self, var: int, name: str) -> None:
-        assert var == len(self.vars)
-        v = self.model.new_bool_var(name)
-        self.vars.append(v)
-        self.negated.append(~v)
+        assert var == len(self.index)
+        self.index.append(self._count)
+        self._count += 1
+        self._pending.append("variables { domain: [0, 1] }\n")
+        if name:
+            self._names.append((self._count - 1, name))
 
-    def lit(self, lit: int):
-        return self.vars[lit] if lit > 0 else self.negated[-lit]
+    def proto_lit(self, lit: int) -> int:
+        """CP-SAT's literal of ``lit``: the variable's proto index, or ``-index - 1`` for its negation."""
+        return self.index[lit] if lit > 0 else -self.index[-lit] - 1
 
-    def _lits(self, lits: Sequence[int]) -> list:
-        vs, ns = self.vars, self.negated
-        return [vs[x] if x > 0 else ns[-x] for x in lits]
+    def _lits(self, lits: Sequence[int]) -> str:
+        index = self.index
+        return ", ".join(str(index[x]) if x > 0 else str(-index[-x] - 1) for x in lits)
 
     def clause(self, lits: Sequence[int]) -> None:
-        self.model.add_bool_or(self._lits(lits))
+        self._pending.append(f"constraints {{ bool_or {{ literals: [{self._lits(lits)}] }} }}\n")
 
     def exactly_one(self, lits: Sequence[int]) -> None:
-        self.model.add_exactly_one(self._lits(lits))
+        self._pending.append(f"constraints {{ exactly_one {{ literals: [{self._lits(lits)}] }} }}\n")
 
     def at_most_one(self, lits: Sequence[int]) -> None:
-        self.model.add_at_most_one(self._lits(lits))
+        self._pending.append(f"constraints {{ at_most_one {{ literals: [{self._lits(lits)}] }} }}\n")
 
     def linear(self, terms, lo, hi) -> None:
-        expr = cp_model.LinearExpr.weighted_sum([self.vars[x] for _, x in terms], [c for c, _ in terms])
-        self.model.add_linear_constraint(expr, -_INF if lo is None else lo, _INF if hi is None else hi)
+        self._linear([(self.index[x], c) for c, x in terms], lo, hi)
+
+    def _linear(self, terms: list[tuple[int, int]], lo: int | None, hi: int | None) -> None:
+        """``lo <= sum(c * x) <= hi`` over proto indices, terms in index order (as the API writes them)."""
+        terms.sort()
+        vs = ", ".join(str(i) for i, _ in terms)
+        cs = ", ".join(str(c) for _, c in terms)
+        self._pending.append(f"constraints {{ linear {{ vars: [{vs}] coeffs: [{cs}] "
+                             f"domain: [{-_INF if lo is None else lo}, {_INF if hi is None else hi}] }} }}\n")
 
     def shape(self, rows) -> None:
         """A move (or END: no first visit) first, then moves and actions, then END to the last
-        position: an automaton over the positions' kinds."""
+        position: an automaton over the positions' kinds (``kind = action + 2 * end``: 0 move, 1 action, 2 END)."""
         kinds = []
         for i, (_, action, end) in enumerate(rows):
-            kind = self.model.new_int_var(0, 2, f"kind[{i}]")  # 0 move, 1 action, 2 END
-            self.model.add(kind == self.vars[action] + 2 * self.vars[end])
+            kind = self._count
+            self._count += 1
+            self._pending.append("variables { domain: [0, 2] }\n")
+            self._names.append((kind, f"kind[{i}]"))
+            self._linear([(self.index[action], -1), (self.index[end], -2), (kind, 1)], 0, 0)
             kinds.append(kind)
-        self.model.add_automaton(kinds, 0, [1, 2], [(0, 0, 1), (0, 2, 2), (1, 0, 1), (1, 1, 1), (1, 2, 2), (2, 2, 2)])
+        exprs = " ".join(f"exprs {{ vars: {k} coeffs: 1 }}" for k in kinds)
+        self._pending.append(
+            "constraints { automaton { final_states: [1, 2] transition_tail: [0, 0, 1, 1, 1, 2] "
+            f"transition_head: [1, 2, 1, 1, 2, 2] transition_label: [0, 2, 0, 1, 2, 2] {exprs} }} }}\n")
+
+    def flush(self) -> cp_model.CpModel:
+        """The model with every primitive written so far."""
+        if self._pending:
+            self.model.proto.merge_text_format("".join(self._pending))
+            self._pending = []
+            variables = self.model.proto.variables
+            for i, name in self._names:
+                variables[i].name = name
+            self._names = []
+        return self.model
+
+    def minimize(self, terms: Sequence[tuple[int, int]], offset: int) -> None:
+        """Replace the objective by ``offset + sum(c * x)`` over positive variables."""
+        proto = self.flush().proto
+        proto.clear_objective()
+        terms = sorted((self.index[x], c) for c, x in terms)
+        vs = ", ".join(str(i) for i, _ in terms)
+        cs = ", ".join(str(c) for _, c in terms)
+        shift = f"offset: {offset} " if offset else ""
+        proto.merge_text_format(f"objective {{ vars: [{vs}] {shift}scaling_factor: 1 coeffs: [{cs}] }}")
+
+    def hint(self, lits: Sequence[int]) -> None:
+        """Replace the solution hint by these literals (the constant true left out)."""
+        proto = self.flush().proto
+        proto.clear_solution_hint()
+        lits = [lit for lit in dict.fromkeys(lits) if abs(lit) > 1]
+        if lits:
+            vs = ", ".join(str(self.index[abs(lit)]) for lit in lits)
+            values = ", ".join("1" if lit > 0 else "0" for lit in lits)
+            proto.merge_text_format(f"solution_hint {{ vars: [{vs}] values: [{values}] }}")
 
 
 class CpSatRun:
@@ -117,12 +172,13 @@ class CpSatRun:
         solver.parameters.symmetry_level = 0
         solver.parameters.cp_model_probing_level = 0
         solver.parameters.use_sat_inprocessing = False
-        status = solver.solve(self.sink.model)
-        bounded = status not in (cp_model.INFEASIBLE, cp_model.MODEL_INVALID) and self.sink.model.has_objective()
+        model = self.sink.flush()
+        status = solver.solve(model)
+        bounded = status not in (cp_model.INFEASIBLE, cp_model.MODEL_INVALID) and model.has_objective()
         self.objective_bound = math.floor(solver.best_objective_bound) // first_weight if bounded else None
         if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             solution = list(solver.response_proto.solution)
-            index = [None] + [v.index for v in self.sink.vars[1:]]
+            index = self.sink.index
             self.value = lambda var: bool(solution[index[var]])
         else:
             self.value = None
@@ -130,8 +186,7 @@ class CpSatRun:
 
     def _objective(self, terms) -> None:
         offset, norm = normalize(terms)
-        expr = cp_model.LinearExpr.weighted_sum([self.sink.vars[x] for _, x in norm], [c for c, _ in norm])
-        self.sink.model.minimize(expr + offset)
+        self.sink.minimize(norm, offset)
 
     def minimize(self, objective: Objective, seconds: float) -> tuple[Status, Solution | None]:
         """One solve of the weighted sum of the objective's levels (``objective_bound``: its proven bound,
@@ -142,23 +197,19 @@ class CpSatRun:
         return status, decode(self.encoding, self.value) if self.value else None
 
     def satisfy(self, seconds: float) -> tuple[Status, Solution | None]:
-        self.sink.model.clear_objective()
+        self.sink.flush().proto.clear_objective()
         status = _STATUS.get(self._solve(seconds), Status.timeout)
         if status in (Status.optimal, Status.feasible):
             return Status.feasible, decode(self.encoding, self.value)
         return status, None
 
     def hint(self, lits) -> None:
-        model = self.sink.model
-        model.clear_hints()
-        for lit in dict.fromkeys(lits):
-            if abs(lit) > 1:
-                model.add_hint(self.sink.vars[abs(lit)], lit > 0)
+        self.sink.hint(lits)
 
     def model_text(self) -> str:
         """The CP-SAT model with its objective ``cost * M + length``, in protobuf text format."""
         self._objective(self.encoding.objective().weighted())
-        return str(self.sink.model.proto)
+        return str(self.sink.flush().proto)
 
 
 class CpSatBackend(BoundedBackend):

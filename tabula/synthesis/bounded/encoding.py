@@ -102,6 +102,7 @@ class Encoding:
         self.relaxed = relaxed
         self.cost_terms = []
         self.length_terms = []
+        self._acts: dict[tuple[int, int], int] = {}
         self.candidates = list(analysis.reachable)
         self.targets = list(analysis.moves)
         self._positions()
@@ -132,7 +133,10 @@ class Encoding:
     # ---- literals
     def act(self, i: int, g: int) -> int:
         """``act[i, g]``: first-visit position ``i`` holds candidate ``g`` (or END)."""
-        return self.formula.var(K("act", i, g))
+        found = self._acts.get((i, g))
+        if found is None:  # remembered: the encoding asks for these far more often than for any other variable
+            found = self._acts[(i, g)] = self.formula.var(K("act", i, g))
+        return found
 
     def upper(self, key: Key, singles: Sequence[int], conj: Sequence[int] | None = None) -> int:
         """A literal ``z`` with ``z -> OR(singles) or AND(conj)`` (an upper literal); ``conj=None``

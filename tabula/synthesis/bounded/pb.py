@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Iterable, Protocol, Sequence
+from typing import TYPE_CHECKING, Iterable, NamedTuple, Protocol, Sequence
 
 if TYPE_CHECKING:
     from tabula.synthesis.problem import TraceProblem
@@ -32,12 +32,12 @@ Terms = Sequence[tuple[int, int]]
 """A linear expression ``sum(c * lit)`` as ``(coefficient, literal)`` pairs."""
 
 
-@dataclass(frozen=True, slots=True)
-class Key:
+class Key(NamedTuple):
     """A typed key of one solver variable: its kind and its indices (step, candidate, ...).
 
     Keys are the only way to find a variable; names given to solvers are derived from keys for
-    readability and are never parsed back.
+    readability and are never parsed back. (A named tuple: looking one up hashes and compares it in C,
+    where a dataclass's generated methods took a fifth of the time of building a model.)
     """
 
     kind: str
