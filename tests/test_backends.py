@@ -513,6 +513,28 @@ def test_a_first_answer_at_both_floors_goes_straight_to_the_tie_break(name, capl
     assert shortcut >= 5
 
 
+def test_beams_sharing_their_bounds_find_what_fresh_beams_find():
+    """The first answer's beams of widths 1, 4, 16 share one ``Bounds`` and the cost bounds they met; each
+    finds the same trace as a beam of its width on its own."""
+    import time
+
+    from tabula.synthesis.search.beam import first_answer
+    from tabula.synthesis.search.bounds import Bounds
+    from tabula.synthesis.search.tables import Tables
+
+    for example in reference_examples():
+        tables = Tables(example.problem)
+        bounds, seen = Bounds(tables), {}
+        for width in (1, 4, 16):
+            deadline = time.perf_counter() + 60
+            shared = first_answer(tables, deadline, width=width, bounds=bounds, seen=seen)
+            fresh = first_answer(tables, deadline, width=width)
+            assert (shared is None) == (fresh is None)
+            if shared is not None:
+                assert shared[0] == fresh[0] and shared[1].trace == fresh[1].trace, example.id
+        assert seen
+
+
 def test_objective_weights_order_the_sum_as_the_levels():
     from tabula.synthesis.bounded.pb import Objective
 

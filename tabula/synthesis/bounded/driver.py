@@ -145,15 +145,17 @@ class Driver:
         """The beam search's trace (an upper bound and a hint), and the exact search's admissible
         bound at the empty prefix (``self.lower``)."""
         tables = Tables(self.problem)
+        bounds, seen = Bounds(tables), {}
         if self.exact_bound:
-            cost, length = Bounds(tables).evaluate(Space(tables).root())
+            cost, length = bounds.evaluate(Space(tables).root())
             if cost < INF:
                 self.root = (max(0, cost), length)
                 self.lower = self.root[0]
         budget = max(BEAM_SHARE * self.time_limit, min(BEAM_FLOOR, 0.5 * self.time_limit))
         found = None
-        for width in BEAM_WIDTHS:  # greedy first: cheap; wider while it may still pay
-            found = _better(found, first_answer(tables, self.started + budget, width=width, lower=self.lower))
+        for width in BEAM_WIDTHS:  # greedy first: cheap; wider while it may still pay (sharing the bounds met)
+            found = _better(found, first_answer(tables, self.started + budget, width=width, lower=self.lower,
+                                                bounds=bounds, seen=seen))
             if found is not None and found[0] <= self.lower:
                 break
         if found is None:

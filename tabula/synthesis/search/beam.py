@@ -22,11 +22,16 @@ WIDTH = 4
 every problem, within 3% of the optimum in total, at a third of the time 12 takes)."""
 
 
-def first_answer(tables: Tables, deadline: float, width: int = WIDTH, lower: int = 0) -> tuple[int, Built] | None:
+def first_answer(tables: Tables, deadline: float, width: int = WIDTH, lower: int = 0, bounds: Bounds | None = None,
+                 seen: dict[tuple, int] | None = None) -> tuple[int, Built] | None:
     """The cheapest trace the beam finds before ``deadline``, with its cost; None if it finds none.
-    It stops early at a trace of cost ``lower`` (a proven lower bound: nothing cheaper exists)."""
+    It stops early at a trace of cost ``lower`` (a proven lower bound: nothing cheaper exists).
+
+    ``bounds`` and ``seen`` (key -> its cost bound) may be shared by beams of several widths over one problem:
+    a wider beam keeps the narrower one's prefixes, and the bound of a key never changes."""
     space = Space(tables)
-    bounds = Bounds(tables)
+    bounds = Bounds(tables) if bounds is None else bounds
+    seen = {} if seen is None else seen
     layer = [(0, (), space.root())]
     best: tuple[int, tuple, tuple, object] | None = None
     depth_cap = 4 * (tables.m + tables.k + len(tables.p.detached) + 2) + 8
@@ -41,7 +46,9 @@ def first_answer(tables: Tables, deadline: float, width: int = WIDTH, lower: int
                     if best is None or (total, labels) < (best[0], best[1]):
                         best = (total, labels, key, e)
                     continue
-                h = bounds.evaluate(e.child)[0]
+                h = seen.get(e.child)
+                if h is None:
+                    h = seen[e.child] = bounds.evaluate(e.child)[0]
                 if h >= INF or (best is not None and total + h >= best[0]):
                     continue
                 ck = e.child[:9]
