@@ -56,10 +56,13 @@ class CpSatSink(BaseSink):
         self._count = 0  # variables in the proto, written or pending
         self._pending: list[str] = []
         self._names: list[tuple[int, str]] = []
+        self._text = [""], [""]  # each variable's literal and its negation's, as proto text
 
     def new_var(self, var: int, name: str) -> None:
         assert var == len(self.index)
         self.index.append(self._count)
+        self._text[0].append(str(self._count))
+        self._text[1].append(str(-self._count - 1))
         self._count += 1
         self._pending.append("variables { domain: [0, 1] }\n")
         if name:
@@ -70,8 +73,8 @@ class CpSatSink(BaseSink):
         return self.index[lit] if lit > 0 else -self.index[-lit] - 1
 
     def _lits(self, lits: Sequence[int]) -> str:
-        index = self.index
-        return ", ".join(str(index[x]) if x > 0 else str(-index[-x] - 1) for x in lits)
+        pos, neg = self._text
+        return ", ".join([pos[x] if x > 0 else neg[-x] for x in lits])
 
     def clause(self, lits: Sequence[int]) -> None:
         self._pending.append(f"constraints {{ bool_or {{ literals: [{self._lits(lits)}] }} }}\n")
