@@ -488,11 +488,12 @@ def test_z3_with_the_floors_gives_astars_trace(example):
     assert z3.status is Status.optimal and (z3.trace, z3.cost) == (ref.trace, ref.cost)
 
 
-@pytest.mark.parametrize("name", ["cpsat", "z3"])
-def test_a_first_answer_at_both_floors_goes_straight_to_the_tie_break(name, caplog):
+def test_a_first_answer_at_both_floors_goes_straight_to_the_tie_break(caplog):
     """On the reference recordings whose first answer costs the root cost bound and is as long as the root
     length bound, no bound-loop solve runs (only the tie-break's), and the answer is still A*'s; on the others the
-    bound loop runs."""
+    bound loop runs. (The driver decides it for every bounded backend; Z3's answers on these recordings are
+    checked against A*'s above.)"""
+    name = "cpsat"
     shortcut = 0
     for example in reference_examples():
         caplog.clear()
@@ -522,7 +523,8 @@ def test_beams_sharing_their_bounds_find_what_fresh_beams_find():
     from tabula.synthesis.search.bounds import Bounds
     from tabula.synthesis.search.tables import Tables
 
-    for example in reference_examples():
+    wide = ("T1_", "T5_", "T11", "T14", "T29", "T32", "groceries_conditional_error", "groceries_incomplete")
+    for example in [e for e in reference_examples() if e.id.startswith(wide)]:  # where the wider beams run
         tables = Tables(example.problem)
         bounds, seen = Bounds(tables), {}
         for width in (1, 4, 16):

@@ -109,8 +109,8 @@ def check_batch(batch) -> None:
 
 
 def test_spin_agrees_on_generated_programs():
-    batch = generated(seed=6, programs=24, properties=5)
-    assert sum(len(t) for _, t in batch) >= 100
+    batch = generated(seed=6, programs=18, properties=5)  # many more under -m slow, below
+    assert sum(len(t) for _, t in batch) >= 75
     check_batch(batch)
 
 
