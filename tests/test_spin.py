@@ -1,8 +1,8 @@
 """SPIN agrees with Tabula's own checker: on every example and on generated program/property pairs.
 
 Each program is exported once with all its properties (one ``ltl`` claim each, plus precondition safety)
-and compiled once; programs are verified two at a time. The default run checks 24 generated programs
-x 5 properties (120 pairs) plus the examples; ``-m slow`` checks 100 more programs x 8 properties.
+and compiled once; programs are verified two at a time. The default run checks 18 generated programs
+x 5 properties (90 pairs) plus the examples; ``-m slow`` checks 100 more programs x 8 properties.
 """
 
 from __future__ import annotations
