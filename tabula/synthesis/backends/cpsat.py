@@ -68,11 +68,8 @@ class CpSatSink(BaseSink):
         if name:
             self._names.append((self._count - 1, name))
 
-    def proto_lit(self, lit: int) -> int:
-        """CP-SAT's literal of ``lit``: the variable's proto index, or ``-index - 1`` for its negation."""
-        return self.index[lit] if lit > 0 else -self.index[-lit] - 1
-
     def _lits(self, lits: Sequence[int]) -> str:
+        """CP-SAT's literals: a variable's proto index, or ``-index - 1`` for its negation."""
         pos, neg = self._text
         return ", ".join([pos[x] if x > 0 else neg[-x] for x in lits])
 
@@ -89,11 +86,8 @@ class CpSatSink(BaseSink):
         self._linear([(self.index[x], c) for c, x in terms], lo, hi)
 
     def _linear(self, terms: list[tuple[int, int]], lo: int | None, hi: int | None) -> None:
-        """``lo <= sum(c * x) <= hi`` over proto indices, terms in index order (as the API writes them)."""
-        terms.sort()
-        vs = ", ".join(str(i) for i, _ in terms)
-        cs = ", ".join(str(c) for _, c in terms)
-        self._pending.append(f"constraints {{ linear {{ vars: [{vs}] coeffs: [{cs}] "
+        """``lo <= sum(c * x) <= hi`` over proto indices."""
+        self._pending.append(f"constraints {{ linear {{ {_terms(terms)} "
                              f"domain: [{-_INF if lo is None else lo}, {_INF if hi is None else hi}] }} }}\n")
 
     def shape(self, rows) -> None:
@@ -127,11 +121,8 @@ class CpSatSink(BaseSink):
         """Replace the objective by ``offset + sum(c * x)`` over positive variables."""
         proto = self.flush().proto
         proto.clear_objective()
-        terms = sorted((self.index[x], c) for c, x in terms)
-        vs = ", ".join(str(i) for i, _ in terms)
-        cs = ", ".join(str(c) for _, c in terms)
         shift = f"offset: {offset} " if offset else ""
-        proto.merge_text_format(f"objective {{ vars: [{vs}] {shift}scaling_factor: 1 coeffs: [{cs}] }}")
+        proto.merge_text_format(f"objective {{ {_terms([(self.index[x], c) for c, x in terms])} {shift}scaling_factor: 1 }}")
 
     def hint(self, lits: Sequence[int]) -> None:
         """Replace the solution hint by these literals (the constant true left out)."""
@@ -142,6 +133,12 @@ class CpSatSink(BaseSink):
             vs = ", ".join(str(self.index[abs(lit)]) for lit in lits)
             values = ", ".join("1" if lit > 0 else "0" for lit in lits)
             proto.merge_text_format(f"solution_hint {{ vars: [{vs}] values: [{values}] }}")
+
+
+def _terms(terms: list[tuple[int, int]]) -> str:
+    """``vars`` and ``coeffs`` of ``(proto index, coefficient)`` pairs, in index order (as the API writes them)."""
+    terms = sorted(terms)
+    return f"vars: [{', '.join(str(i) for i, _ in terms)}] coeffs: [{', '.join(str(c) for _, c in terms)}]"
 
 
 class CpSatRun:
