@@ -122,7 +122,8 @@ class CpSatSink(BaseSink):
         proto = self.flush().proto
         proto.clear_objective()
         shift = f"offset: {offset} " if offset else ""
-        proto.merge_text_format(f"objective {{ {_terms([(self.index[x], c) for c, x in terms])} {shift}scaling_factor: 1 }}")
+        body = _terms([(self.index[x], c) for c, x in terms])
+        proto.merge_text_format(f"objective {{ {body} {shift}scaling_factor: 1 }}")
 
     def hint(self, lits: Sequence[int]) -> None:
         """Replace the solution hint by these literals (the constant true left out)."""
