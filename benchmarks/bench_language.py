@@ -1,6 +1,7 @@
 """Benchmark of the language front end (not part of the test run): ``python benchmarks/bench_language.py``.
 
-Prints how long importing nltk and loading WordNet take in this process; the median time to parse each
+Prints how long reading the WordNet verb table takes (and, for comparison, importing nltk and starting its
+reader, which only deriving the table needs); the median time to parse each
 reference utterance with a reused :class:`~tabula.language.Parser` and with
 :func:`~tabula.language.parse_utterance` (a new parser every call, as a session does); the median over
 the language corpus (tests/language/corpus.json, each domain with its world); and the time of long
@@ -99,17 +100,22 @@ def long_inputs(parser) -> None:
 
 
 def main() -> int:
-    import_s = timed(lambda: __import__("nltk"))
-    from tabula.language import Parser
-    from tabula.language.wordnet import load_wordnet
+    from tabula.language import Parser, verbtable
     from tabula.model.load import load_domain
 
-    load_s = timed(load_wordnet)
+    kept = verbtable.read_table(verbtable.table_path()) is not None
+    load_s = timed(verbtable.load_verb_table)
+    print(f"WordNet verb table: {load_s * 1000:8.1f} ms   ({'read' if kept else 'derived through nltk and kept'})")
+    read_s = statistics.median(timed(lambda: verbtable.read_table(verbtable.table_path())) for _ in range(9))
+    print(f"read it again:      {read_s * 1000:8.1f} ms   (median of 9; what every later process pays)")
+    from tabula.language.wordnet import import_nltk, load_wordnet
+
+    import_s = timed(import_nltk)
+    reader_s = timed(load_wordnet)
+    print(f"import nltk:        {import_s * 1000:8.1f} ms   (only to derive the table)")
+    print(f"nltk's reader:      {reader_s * 1000:8.1f} ms   (verbs only)")
     domain = load_domain("home")
     parser = Parser(domain)
-    print(f"import nltk:        {import_s * 1000:8.1f} ms")
-    print(f"load WordNet:       {load_s * 1000:8.1f} ms   (target < 1500 ms; reader construction only)")
-    print(f"import + load:      {(import_s + load_s) * 1000:8.1f} ms")
     reference(parser, domain)
     if CORPUS.is_file():
         corpus()

@@ -7,7 +7,7 @@ import json
 import pytest
 
 from tabula.errors import LanguageError
-from tabula.language import wordnet
+from tabula.language import verbtable, wordnet
 
 
 def test_text_output_lists_each_clause(run_cli):
@@ -108,7 +108,7 @@ def test_missing_wordnet_is_exit_2_with_the_install_hint(run_cli, monkeypatch):
     def missing():
         raise LanguageError(wordnet.INSTALL_HINT)
 
-    monkeypatch.setattr(wordnet, "load_wordnet", missing)
+    monkeypatch.setattr(verbtable, "load_verb_table", missing)
     result = run_cli("parse", "say hello")
     assert result.code == 2 and result.out == []
     assert len(result.err) == 1 and "apt-get install wordnet-base wordnet-sense-index" in result.err[0]
@@ -119,6 +119,7 @@ def test_no_wordnet_option_uses_lemma_lists_only(run_cli, monkeypatch):
         raise AssertionError("WordNet must not be loaded with --no-wordnet")
 
     monkeypatch.setattr(wordnet, "load_wordnet", missing)
+    monkeypatch.setattr(verbtable, "load_verb_table", missing)
     result = run_cli("parse", "put the toys in the chest", "--no-wordnet")
     assert result.code == 0 and result.out == ["clause 1 (command): put the toys in the chest", "  command: put(toy, chest)"]
 

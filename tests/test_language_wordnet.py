@@ -10,7 +10,7 @@ import nltk
 import pytest
 
 from tabula.errors import LanguageError
-from tabula.language import Parser, wordnet
+from tabula.language import Parser, verbtable, wordnet
 from tabula.model import ActionCall, Hole, Speech
 from tabula.model.load import load_domain
 
@@ -42,7 +42,7 @@ def no_wordnet(monkeypatch):
     def missing():
         raise LanguageError(wordnet.INSTALL_HINT)
 
-    monkeypatch.setattr(wordnet, "load_wordnet", missing)
+    monkeypatch.setattr(verbtable, "load_verb_table", missing)
 
 
 def fake_source(folder: Path, content: str = "x") -> Path:

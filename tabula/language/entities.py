@@ -1,7 +1,7 @@
 """Entity names found in an utterance: catalog names and world names, matched on stemmed tokens.
 
 Names are matched longest first ("directions to the visitor center" before "visitor center"),
-on Porter stems so plurals and singulars meet ("toys" -> toy, "cabinet" -> cabinets). Number
+on Porter2 stems (Snowball English) so plurals and singulars meet ("toys" -> toy, "cabinet" -> cabinets). Number
 words count as digits ("aisle one" -> aisle_1). A world name missing from the catalog counts as a
 location (a region also as a room), since every world name is a place the robot can go to, and has the
 categories the case gives it (a ``mug`` given ``grabbable``), added to a catalog entity's own. A world name
@@ -63,7 +63,7 @@ class EntityIndex:
         return tuple((name, tuple(name_words(name))) for name, _ in self._names.values())
 
     def key(self, word: str) -> str:
-        """The form a word is compared in: lower case, number words as digits, Porter-stemmed."""
+        """The form a word is compared in: lower case, number words as digits, Porter2-stemmed."""
         word = word.lower()
         return self._stem(NUMBERS.get(word, word))
 

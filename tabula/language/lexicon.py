@@ -15,10 +15,11 @@ known collocation (so "turn off" never becomes a move through "turn").
 from __future__ import annotations
 
 from types import MappingProxyType
-from typing import Any, Callable, Literal
+from typing import Callable, Iterable, Literal
 
 from tabula.errors import DomainError
 from tabula.model.domain import ActionSchema, Domain
+from tabula.language.verbtable import VerbTable
 from tabula.language.words import NOT_VERBS
 
 __all__ = ["HYPERNYM_DEPTH", "HYPERNYM_SENSES", "Kind", "Lexicon", "suffix_candidates"]
@@ -57,12 +58,12 @@ def suffix_candidates(word: str) -> list[str]:
 
 
 class Lexicon:
-    """Which actions of a domain a verb names; WordNet is read through ``wordnet()`` when it is used."""
+    """Which actions of a domain a verb names; WordNet's verbs are read through ``wordnet()`` when used."""
 
-    def __init__(self, domain: Domain, wordnet: Callable[[], Any] | None) -> None:
+    def __init__(self, domain: Domain, wordnet: Callable[[], VerbTable] | None) -> None:
         self._domain = domain
         self._load = wordnet
-        self._wn: Any = None
+        self._wn: VerbTable | None = None
         self._by_synset: dict[int, tuple[str, ...]] | None = None
         self._by_lemma = _lemma_index(domain)
         self._cache: dict[tuple, tuple[str, ...]] = {}
@@ -74,8 +75,8 @@ class Lexicon:
         """False in lemma-only mode."""
         return self._load is not None
 
-    def wordnet(self) -> Any | None:
-        """The WordNet reader (loaded on first use), or None in lemma-only mode."""
+    def wordnet(self) -> VerbTable | None:
+        """WordNet's verbs (loaded on first use), or None in lemma-only mode."""
         if self._load is not None and self._wn is None:
             self._wn = self._load()
         return self._wn
@@ -86,10 +87,10 @@ class Lexicon:
             self._by_synset = _synset_index(self._domain, self.wordnet())
         return self._by_synset
 
-    def senses(self, lemma: str) -> list[Any]:
-        """WordNet verb senses of ``lemma`` (spaces for collocations), most frequent first."""
+    def senses(self, lemma: str) -> tuple[int, ...]:
+        """WordNet verb senses (synset offsets) of ``lemma`` (spaces for collocations), most frequent first."""
         wn = self.wordnet()
-        return wn.synsets(lemma.replace(" ", "_"), pos="v") if wn is not None else []
+        return wn.senses(lemma.replace(" ", "_")) if wn is not None else ()
 
     # ------------------------------------------------------------ verbs
 
@@ -101,7 +102,7 @@ class Lexicon:
             if candidate in self._by_lemma:
                 return candidate
         wn = self.wordnet()
-        return wn.morphy(word, "v") if wn is not None else None
+        return wn.base_form(word) if wn is not None else None
 
     def is_phrase(self, verb: str, particle: str) -> bool:
         """True when "verb particle" is a lemma of the domain or a WordNet collocation ("pick up")."""
@@ -142,19 +143,20 @@ class Lexicon:
             names.update(self._by_lemma.get(lemma, ()))
             names.update(self._synset_actions(self.senses(lemma)))
         elif self.uses_wordnet:
+            wn = self.wordnet()
             layer = set(self.senses(lemma)[:HYPERNYM_SENSES])
             for _ in range(HYPERNYM_DEPTH):
-                layer = {h for s in layer for h in s.hypernyms()}
+                layer = {h for s in layer for h in wn.hypernyms_of(s)}
                 names.update(self._synset_actions(layer))
         order = self._domain.action_order
         return tuple(sorted((n for n in names if self._fits(self._domain.action(n), kind)), key=order.__getitem__))
 
-    def _synset_actions(self, synsets: Any) -> set[str]:
-        """The actions listing any of ``synsets``."""
+    def _synset_actions(self, synsets: Iterable[int]) -> set[str]:
+        """The actions listing any of ``synsets`` (offsets)."""
         if not self.uses_wordnet:
             return set()
         index = self._synset_index()
-        return {name for s in synsets for name in index.get(s.offset(), ())}
+        return {name for s in synsets for name in index.get(s, ())}
 
     @staticmethod
     def _fits(action: ActionSchema, kind: Kind) -> bool:
@@ -172,16 +174,13 @@ def _lemma_index(domain: Domain) -> dict[str, tuple[str, ...]]:
     return {k: tuple(dict.fromkeys(v)) for k, v in index.items()}
 
 
-def _synset_index(domain: Domain, wn: Any) -> dict[int, tuple[str, ...]]:
+def _synset_index(domain: Domain, wn: VerbTable) -> dict[int, tuple[str, ...]]:
     """WordNet verb synset offset -> names of the actions listing that synset."""
-    from nltk.corpus.reader.wordnet import WordNetError
-
     index: dict[int, list[str]] = {}
     for action in domain.actions:
         for name in action.synsets:
-            try:
-                synset = wn.synset(name)
-            except (WordNetError, ValueError):
-                raise DomainError(f"actions.{action.name}.synsets", name, "not a WordNet 3.0 verb synset") from None
-            index.setdefault(synset.offset(), []).append(action.name)
+            offset = wn.offset(name)
+            if offset is None:
+                raise DomainError(f"actions.{action.name}.synsets", name, "not a WordNet 3.0 verb synset")
+            index.setdefault(offset, []).append(action.name)
     return {k: tuple(v) for k, v in index.items()}

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import threading
 from bisect import bisect_left, bisect_right
-from typing import Sequence
+from typing import Any, Sequence
 
 from tabula.errors import InputError
 from tabula.model.domain import Domain
@@ -57,9 +58,6 @@ class Parser:
     """
 
     def __init__(self, domain: Domain, world: World | None = None, *, use_wordnet: bool = True) -> None:
-        from tabula.language.wordnet import import_nltk
-
-        import_nltk()
         self.domain = domain
         self.world = world
         self._entities = EntityIndex(domain, world, _stem)
@@ -249,24 +247,28 @@ def _entities_in(entities: Sequence[EntityMatch], start: int, end: int, spoken: 
 
 
 @functools.cache
-def _porter():
-    """nltk's Porter stemmer (one per process: it holds no state between words)."""
-    from nltk.stem.porter import PorterStemmer
+def _stemmer() -> tuple[Any, threading.Lock]:
+    """The Porter2 stemmer (Snowball's English stemmer, through PyStemmer) and the lock that keeps it to
+    one thread at a time (a PyStemmer object is not thread-safe). Porter2, not Porter's first algorithm:
+    that one makes "toy" "toi", so a typed "toi" would be taken for the toy without a word."""
+    import Stemmer
 
-    return PorterStemmer()
+    return Stemmer.Stemmer("english"), threading.Lock()
 
 
 @functools.lru_cache(maxsize=8192)
 def _stem(word: str) -> str:
-    """The Porter stem of a word, memoized: every parser stems the same catalog names."""
-    return _porter().stem(word)
+    """The Porter2 stem of a word, memoized: every parser stems the same catalog names."""
+    stemmer, lock = _stemmer()
+    with lock:
+        return stemmer.stemWord(word)
 
 
 def _wordnet_loader():
-    """The process-wide WordNet loader, looked up when first called."""
-    from tabula.language import wordnet
+    """The process-wide table of WordNet's verbs, looked up when first called."""
+    from tabula.language import verbtable
 
-    return lambda: wordnet.load_wordnet()
+    return lambda: verbtable.load_verb_table()
 
 
 def parse_utterance(text: str, domain: Domain, world: World | None = None, previous: str | None = None) -> Hints:

@@ -113,12 +113,13 @@ class OccupancyMap:
         if self._grid is None:
             import numpy as np
 
-            v = np.frombuffer(self.pixels, dtype=np.uint8).reshape(self.height, self.width).astype(float)
+            v = np.arange(256, dtype=float)  # every pixel value classified once, then looked up
             p = v / 255.0 if self.negate else (255.0 - v) / 255.0
-            codes = np.ones(v.shape, dtype=np.uint8)
-            codes[p > self.occupied_thresh] = 2
-            codes[p < self.free_thresh] = 0
-            object.__setattr__(self, "_grid", codes)
+            table = np.ones(256, dtype=np.uint8)
+            table[p > self.occupied_thresh] = 2
+            table[p < self.free_thresh] = 0
+            pixels = np.frombuffer(self.pixels, dtype=np.uint8).reshape(self.height, self.width)
+            object.__setattr__(self, "_grid", table[pixels])
         return self._grid
 
     def free_fraction(self, polygon) -> float:

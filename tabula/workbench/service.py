@@ -53,8 +53,8 @@ class Settings(Protocol):
 
 
 def warm_up() -> None:
-    """Load the language front end (nltk, WordNet) and the verifier once, before worker threads run:
-    nltk's modules are not safe to import from two threads at once."""
+    """Load the language front end (WordNet's verb table, derived through nltk if it is not kept yet) and
+    the verifier once, before worker threads run: nltk's modules are not safe to import from two threads at once."""
     from tabula.language import parse_utterance
     from tabula.model.load import load_domain
     from tabula.verify import structure  # noqa: F401  (imported on first use by the feedback)
