@@ -47,7 +47,7 @@ class Frozen(BaseModel):
     ``model_copy(update=...)`` never carries a lookup of the original's fields.
     """
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", defer_build=True)
 
     def model_copy(self, *, update=None, deep: bool = False):  # type: ignore[override]
         copy = super().model_copy(update=update, deep=deep)
