@@ -248,20 +248,31 @@ def _entities_in(entities: Sequence[EntityMatch], start: int, end: int, spoken: 
 
 @functools.cache
 def _stemmer() -> tuple[Any, threading.Lock]:
-    """The Porter2 stemmer (Snowball's English stemmer, through PyStemmer) and the lock that keeps it to
-    one thread at a time (a PyStemmer object is not thread-safe). Porter2, not Porter's first algorithm:
-    that one makes "toy" "toi", so a typed "toi" would be taken for the toy without a word."""
+    """Porter's stemmer (Snowball's ``porter``, through PyStemmer) and the lock that keeps it to one thread at
+    a time (a PyStemmer object is not thread-safe). Not Porter2 (Snowball's ``english``): it strips *-ly*, so
+    "directly" would name the directions and "coldly" the cold groceries."""
     import Stemmer
 
-    return Stemmer.Stemmer("english"), threading.Lock()
+    return Stemmer.Stemmer("porter"), threading.Lock()
 
 
 @functools.lru_cache(maxsize=8192)
 def _stem(word: str) -> str:
-    """The Porter2 stem of a word, memoized: every parser stems the same catalog names."""
+    """The Porter stem of a word (with a final *y* after a vowel kept), memoized: every parser stems the
+    same catalog names."""
     stemmer, lock = _stemmer()
     with lock:
-        return stemmer.stemWord(word)
+        return keep_y_after_vowel(word, stemmer.stemWord(word))
+
+
+def keep_y_after_vowel(word: str, stem: str) -> str:
+    """Porter's step 1c makes a final *y* an *i* after any vowel ("toy" -> "toi"), so a typed "toi" would be
+    the toy without a word; Porter's own later rule, which nltk's stemmer follows, does so only after a
+    consonant: such an *i* becomes a *y* again ("toys" -> "toy", "toi" stays "toi")."""
+    n = len(stem)
+    if n >= 2 and stem[-1] == "i" and stem[-2] in "aeiou" and word[n - 1:n] == "y" and word.startswith(stem[:-1]):
+        return stem[:-1] + "y"
+    return stem
 
 
 def _wordnet_loader():
