@@ -60,7 +60,7 @@ def test_the_table_answers_as_nltk_for_every_verb_and_its_forms(table, reader):
 
 
 def test_every_sense_has_nltks_hypernyms(table, reader):
-    offsets = {o for senses in table.lemmas.values() for o in senses}
+    offsets = {int(o) for senses in table.lemmas.values() for o in senses.split()}
     assert len(offsets) == 13_767 and set(table.hypernyms) == {str(o) for o in offsets}  # WordNet 3.0's verbs
     for offset in sorted(offsets)[::7]:
         expected = tuple(sorted(h.offset() for h in reader.synset_from_pos_and_offset("v", offset).hypernyms()))
@@ -93,7 +93,7 @@ def data_dir(tmp_path, monkeypatch):
 
     def derive_fake():
         calls.append(1)
-        table = VerbTable(lemmas={"go": [1, 2]}, hypernyms={"1": [], "2": [1]}, exceptions={"went": ["go"]})
+        table = VerbTable(lemmas={"go": "1 2"}, hypernyms={"1": "", "2": "1"}, exceptions={"went": "go"})
         return table, verbtable._stamps(verbtable._source_paths(source))
 
     monkeypatch.setattr(verbtable, "_derive_from_wordnet", derive_fake)
@@ -136,8 +136,8 @@ def test_a_removed_source_derives_the_table_again(data_dir):
     assert calls == [1, 1]
 
 
-@pytest.mark.parametrize("content", ["{ not json", "[]", '{"format": "tabula-wordnet-verbs/0"}', "",
-                                     '{"format": "tabula-wordnet-verbs/1", "stamps": []}'])
+@pytest.mark.parametrize("content", ["{ not json", "[]", '{"format": "tabula-wordnet-verbs/1"}', "",
+                                     '{"format": "tabula-wordnet-verbs/2", "stamps": []}'])
 def test_a_damaged_or_foreign_table_is_derived_again(data_dir, content):
     source, calls = data_dir
     fresh_load()
@@ -153,6 +153,9 @@ def test_a_table_with_the_wrong_shape_is_derived_again(data_dir):
     data["lemmas"] = ["go"]
     verbtable.table_path().write_text(json.dumps(data), encoding="utf-8")
     assert fresh_load().senses("go") == (1, 2) and calls == [1, 1]
+    data["lemmas"] = {"go": [1, 2]}  # the values of an older format
+    verbtable.table_path().write_text(json.dumps(data), encoding="utf-8")
+    assert fresh_load().senses("go") == (1, 2) and calls == [1, 1, 1]
 
 
 def test_an_unwritable_data_folder_still_gives_the_table(data_dir, tmp_path, monkeypatch):

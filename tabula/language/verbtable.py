@@ -20,11 +20,11 @@ import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Mapping, Sequence
+from typing import Any, Mapping
 
 __all__ = ["FORMAT", "FILE_NAME", "SOURCE_FILES", "VerbTable", "derive", "load_verb_table", "table_path"]
 
-FORMAT = "tabula-wordnet-verbs/1"
+FORMAT = "tabula-wordnet-verbs/2"
 """The table's format; a table of another format is derived again."""
 
 FILE_NAME = "wordnet-verbs.json"
@@ -46,26 +46,28 @@ class VerbTable:
 
     ``lemmas`` maps a lemma (collocations with ``_``) to its synset offsets, most frequent sense
     first; ``hypernyms`` an offset (as a string, as JSON keys are) to its direct hypernyms' offsets;
-    ``exceptions`` an irregular form to its base forms (``verb.exc``). Hypernyms are kept in offset
-    order (nltk's own order varies between processes; the parser uses them as a set).
+    ``exceptions`` an irregular form to its base forms (``verb.exc``). Each value is one string of
+    space-separated items, split when looked up: reading the table then makes one string per entry
+    instead of a list of numbers (half the time). Hypernyms are kept in offset order (nltk's own order
+    varies between processes; the parser uses them as a set).
     """
 
-    lemmas: Mapping[str, Sequence[int]]
-    hypernyms: Mapping[str, Sequence[int]]
-    exceptions: Mapping[str, Sequence[str]]
+    lemmas: Mapping[str, str]
+    hypernyms: Mapping[str, str]
+    exceptions: Mapping[str, str]
 
     def forms(self, word: str) -> list[str]:
         """The lemmas ``word`` may be a form of, as nltk's ``_morphy(word, "v")`` finds them: the word
         itself, then its exceptional base forms if it has any, else the detachment rules applied once."""
         if word in self.exceptions:
-            found = list(self.exceptions[word])
+            found = self.exceptions[word].split()
         else:
             found = [word[: -len(old)] + new for old, new in SUBSTITUTIONS if word.endswith(old)]
         return [f for f in dict.fromkeys([word, *found]) if f in self.lemmas]
 
     def senses(self, word: str) -> tuple[int, ...]:
         """The synset offsets of ``synsets(word, "v")``: every sense of every form, in order."""
-        return tuple(offset for form in self.forms(word.lower()) for offset in self.lemmas[form])
+        return tuple(int(offset) for form in self.forms(word.lower()) for offset in self.lemmas[form].split())
 
     def base_form(self, word: str) -> str | None:
         """``morphy(word, "v")``: the first lemma ``word`` may be a form of, or None."""
@@ -74,30 +76,36 @@ class VerbTable:
 
     def hypernyms_of(self, offset: int) -> tuple[int, ...]:
         """The direct hypernyms of the verb sense at ``offset``, in offset order."""
-        return tuple(self.hypernyms.get(str(offset), ()))
+        return tuple(int(h) for h in self.hypernyms.get(str(offset), "").split())
 
     def offset(self, name: str) -> int | None:
         """The offset of the verb synset ``name`` (``travel.v.01``), or None when there is none."""
         parts = name.lower().rsplit(".", 2)
         if len(parts) != 3 or parts[1] != "v" or not parts[2].isdigit():
             return None
-        offsets = self.lemmas.get(parts[0], ())
+        offsets = self.lemmas.get(parts[0], "").split()
         number = int(parts[2])
-        return offsets[number - 1] if 1 <= number <= len(offsets) else None
+        return int(offsets[number - 1]) if 1 <= number <= len(offsets) else None
 
 
 def derive(reader: Any) -> VerbTable:
     """The table of an nltk WordNet reader: its verb index, each verb sense's hypernyms, its verb
     exceptions."""
-    lemmas = {lemma: list(poses["v"]) for lemma, poses in reader._lemma_pos_offset_map.items() if poses.get("v")}
-    hypernyms: dict[str, list[int]] = {}
-    for offsets in lemmas.values():
+    senses = {lemma: list(poses["v"]) for lemma, poses in reader._lemma_pos_offset_map.items() if poses.get("v")}
+    hypernyms: dict[str, str] = {}
+    for offsets in senses.values():
         for offset in offsets:
             if str(offset) not in hypernyms:
                 synset = reader.synset_from_pos_and_offset("v", offset)
-                hypernyms[str(offset)] = sorted(h.offset() for h in synset.hypernyms())  # nltk's order varies
-    exceptions = {form: list(bases) for form, bases in reader._exception_map["v"].items()}
+                hypernyms[str(offset)] = _items(sorted(h.offset() for h in synset.hypernyms()))  # nltk's order varies
+    lemmas = {lemma: _items(offsets) for lemma, offsets in senses.items()}
+    exceptions = {form: _items(bases) for form, bases in reader._exception_map["v"].items()}
     return VerbTable(lemmas=lemmas, hypernyms=hypernyms, exceptions=exceptions)
+
+
+def _items(values) -> str:
+    """Items as the table keeps them: one string, separated by spaces."""
+    return " ".join(str(v) for v in values)
 
 
 def table_path() -> Path:
@@ -130,7 +138,7 @@ def read_table(path: Path) -> VerbTable | None:
         if data.get("format") != FORMAT or not data["stamps"] or _stamps(data["stamps"]) != data["stamps"]:
             return None
         parts = (data["lemmas"], data["hypernyms"], data["exceptions"])
-        if not all(isinstance(part, dict) for part in parts):
+        if not all(isinstance(part, dict) and all(isinstance(v, str) for v in part.values()) for part in parts):
             return None
         return VerbTable(*parts)
     except (OSError, ValueError, KeyError, TypeError, AttributeError):
