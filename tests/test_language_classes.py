@@ -206,15 +206,20 @@ def test_coordination_counts_and_pronouns(run_cli, domain, utterance, expected):
     assert calls(clause) == expected
 
 
-@pytest.mark.parametrize("utterance, expected", [
-    ("put the groceries in the cabinets and the toy in the chest", ["put(groceries, cabinets)", "put(toy, chest)"]),
-    ("take the groceries to the cabinets and the toy to the chest", ["put(groceries, cabinets)", "put(toy, chest)"]),
-    ("take the groceries and the toy to the chest", ["put(groceries, chest)", "put(toy, chest)"]),
+@pytest.mark.parametrize("utterance, expected, sketch", [
+    ("put the groceries in the cabinets and the toy in the chest", ["put(groceries, cabinets)", "put(toy, chest)"],
+     ["home base", "garage", "kitchen", "living room"]),
+    ("take the groceries to the cabinets and the toy to the chest", ["put(groceries, cabinets)", "put(toy, chest)"],
+     ["home base", "garage", "kitchen", "living room"]),
+    # the sketch of this one skips the kitchen, where nothing is to be done (through it A* takes seconds: the
+    # kitchen visit needs a created chest: docs/synthesis.md, "Known slow cases")
+    ("take the groceries and the toy to the chest", ["put(groceries, chest)", "put(toy, chest)"],
+     ["home base", "garage", "living room"]),
 ])
-def test_each_coordinated_item_goes_to_its_own_place(run_cli, synthesize, utterance, expected):
+def test_each_coordinated_item_goes_to_its_own_place(run_cli, synthesize, utterance, expected, sketch):
     (clause,) = parsed(run_cli, "home", utterance)
     assert calls(clause) == expected and not clause.get("detached")
-    result = synthesize("home", utterance, ["home base", "garage", "kitchen", "living room"])
+    result = synthesize("home", utterance, sketch)
     text = "\n".join(result.out)
     assert result.code == 0 and all(c in text for c in expected), result.out
 

@@ -25,8 +25,10 @@ def reader():
 
 
 @pytest.fixture(scope="module")
-def table(reader):
-    return verbtable.derive(reader)
+def table():
+    """The table this machine keeps (derived through nltk by the first process that needed it; a fresh machine
+    derives it with this code)."""
+    return verbtable.load_verb_table()
 
 
 def inflections(lemma: str) -> list[str]:
@@ -39,9 +41,9 @@ def inflections(lemma: str) -> list[str]:
     return out
 
 
-def vocabulary(table: VerbTable) -> list[str]:
-    """Every verb lemma with its inflections, every exceptional form, and words WordNet lacks."""
-    lemmas = sorted(table.lemmas)
+def vocabulary(table: VerbTable, step: int = 1) -> list[str]:
+    """Every ``step``-th verb lemma with its inflections, every exceptional form, and words WordNet lacks."""
+    lemmas = sorted(table.lemmas)[::step]
     words = [w for lemma in lemmas for w in (lemma, *inflections(lemma))]
     words += sorted(table.exceptions) + ["", "s", "ing", "xyzzy", "toi", "pick_up", "bring_in", "put_away"]
     return words
@@ -53,9 +55,11 @@ def assert_same_answers(table: VerbTable, reader, words: list[str]) -> None:
         assert table.base_form(word) == reader.morphy(word, "v"), word
 
 
-def test_the_table_answers_as_nltk_for_every_verb_and_its_forms(table, reader):
-    words = vocabulary(table)
-    assert len(words) > 80_000
+@pytest.mark.parametrize("step", [pytest.param(1, marks=pytest.mark.slow), 3])
+def test_the_table_answers_as_nltk_for_verbs_and_their_forms(table, reader, step):
+    """A third of WordNet's verb lemmas by default, every one in the slow run, each with its forms."""
+    words = vocabulary(table, step)
+    assert len(words) > 80_000 // step
     assert_same_answers(table, reader, words)
 
 
@@ -179,9 +183,9 @@ def test_no_wordnet_at_all_is_the_install_message(tmp_path, monkeypatch):
     assert not (tmp_path / "data" / verbtable.FILE_NAME).exists()
 
 
-def test_the_table_kept_on_this_machine_is_what_nltk_derives(table):
-    verbtable.load_verb_table()  # read, or derived and written
-    assert verbtable.read_table(verbtable.table_path()) == table
+@pytest.mark.slow
+def test_the_table_kept_on_this_machine_is_what_nltk_derives(table, reader):
+    assert verbtable.read_table(verbtable.table_path()) == table == verbtable.derive(reader)
 
 
 def test_synthesize_starts_without_nltk():
