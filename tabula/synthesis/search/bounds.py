@@ -61,6 +61,8 @@ class Bounds:
         self._hints: dict[tuple, int] = {}
         self._support_cache: dict[tuple, frozenset[int]] = {}
         self._local: dict[tuple, tuple[int, int]] = {}
+        self._anywhere: dict[tuple, int] = {}
+        self._at_free: dict[tuple, int] = {}
 
     # ---------------------------------------------------------- tables
 
@@ -276,9 +278,26 @@ class Bounds:
             groups.extend(writes)
             anywhere = at_free = 0
             for group in groups:
-                anywhere = max(anywhere, min(self.local_cost(c, visited, loc, -1, spare) for c in group))
-                at_free = max(at_free, min(self.local_cost(c, visited, loc, free, spare) for c in group))
+                anywhere = max(anywhere, self._group_anywhere(group, visited, loc, spare))
+                at_free = max(at_free, self._group_at_free(group, free, spare))
             found = self._local[key] = (anywhere, at_free)
+        return found
+
+    def _group_anywhere(self, group: frozenset[int], visited: int, loc: int, spare: frozenset) -> int:
+        """The least :meth:`local_cost` of a candidate of ``group`` at any first visit (what it reads)."""
+        key = (group, visited, loc, spare)
+        found = self._anywhere.get(key)
+        if found is None:
+            found = self._anywhere[key] = min(self.local_cost(c, visited, loc, -1, spare) for c in group)
+        return found
+
+    def _group_at_free(self, group: frozenset[int], free: int, spare: frozenset) -> int:
+        """The least :meth:`local_cost` of a candidate of ``group`` at one of the ``free`` places (which
+        reads neither the visited set nor the current visit)."""
+        key = (group, free, spare)
+        found = self._at_free.get(key)
+        if found is None:
+            found = self._at_free[key] = min(self.local_cost(c, 0, -1, free, spare) for c in group)
         return found
 
     def creations(self, sid: int, hk: int, loc: int, made: frozenset, todo: tuple[int, ...]) -> int:
