@@ -14,13 +14,15 @@ missing, stale or unreadable table is derived again. The answers are nltk's, wor
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
+
+from tabula.errors import InputError
+from tabula.files import read_text, write_text_atomic
 
 __all__ = ["FORMAT", "FILE_NAME", "SOURCE_FILES", "VerbTable", "derive", "load_verb_table", "table_path"]
 
@@ -129,37 +131,33 @@ def load_verb_table() -> VerbTable:
 
 
 def read_table(path: Path) -> VerbTable | None:
-    """The table in ``path`` if it is one of this format whose sources are unchanged, else None."""
+    """The table in ``path`` if it is one of this format whose sources are unchanged, else None (read as
+    every file is, :mod:`tabula.files`: a regular file, at most :data:`MAX_TABLE_BYTES`)."""
     try:
-        if not path.is_file() or path.stat().st_size > MAX_TABLE_BYTES:
+        if not path.exists():
             return None
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
+        data = json.loads(read_text(path, "WordNet verb table", limit=MAX_TABLE_BYTES))
         if data.get("format") != FORMAT or not data["stamps"] or _stamps(data["stamps"]) != data["stamps"]:
             return None
         parts = (data["lemmas"], data["hypernyms"], data["exceptions"])
         if not all(isinstance(part, dict) and all(isinstance(v, str) for v in part.values()) for part in parts):
             return None
         return VerbTable(*parts)
-    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+    except (InputError, OSError, ValueError, KeyError, TypeError, AttributeError):
         return None
 
 
 def write_table(path: Path, table: VerbTable, stamps: list[list]) -> bool:
-    """Write ``table`` to ``path`` whole or not at all (a sibling file renamed into place); False
-    when the folder cannot be written (the table is only a way to start faster)."""
+    """Write ``table`` to ``path`` whole or not at all (:func:`tabula.files.write_text_atomic`: a sibling
+    file renamed into place); False when the folder cannot be written (the table is only a way to start
+    faster)."""
     data = {"format": FORMAT, "stamps": stamps, "lemmas": table.lemmas, "hypernyms": table.hypernyms,
             "exceptions": table.exceptions}
-    partial = path.with_name(f".{path.name}.{os.getpid()}.partial")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        with open(partial, "w", encoding="utf-8") as f:
-            json.dump(data, f, separators=(",", ":"), sort_keys=True)
-        os.replace(partial, path)
+        write_text_atomic(json.dumps(data, separators=(",", ":"), sort_keys=True), path, "WordNet verb table")
         return True
-    except OSError:
-        with contextlib.suppress(OSError):
-            partial.unlink()
+    except (OSError, InputError):
         return False
 
 
