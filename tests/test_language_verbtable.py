@@ -141,7 +141,9 @@ def test_a_removed_source_derives_the_table_again(data_dir):
 
 
 @pytest.mark.parametrize("content", ["{ not json", "[]", '{"format": "tabula-wordnet-verbs/1"}', "",
-                                     '{"format": "tabula-wordnet-verbs/2", "stamps": []}'])
+                                     '{"format": "tabula-wordnet-verbs/2", "stamps": []}',
+                                     '{"format": "tabula-wordnet-verbs/2", "stamps": [[0, 1, 2]]}',
+                                     '{"format": "tabula-wordnet-verbs/2", "stamps": [["/", true, 2]]}'])
 def test_a_damaged_or_foreign_table_is_derived_again(data_dir, content):
     source, calls = data_dir
     fresh_load()

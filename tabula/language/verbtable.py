@@ -137,7 +137,10 @@ def read_table(path: Path) -> VerbTable | None:
         if not path.exists():
             return None
         data = json.loads(read_text(path, "WordNet verb table", limit=MAX_TABLE_BYTES))
-        if data.get("format") != FORMAT or not data["stamps"] or _stamps(data["stamps"]) != data["stamps"]:
+        stamps = data["stamps"]
+        if data.get("format") != FORMAT or not stamps or not all(_is_stamp(row) for row in stamps):
+            return None
+        if _stamps(stamps) != stamps:  # a source file changed (or is gone: OSError)
             return None
         parts = (data["lemmas"], data["hypernyms"], data["exceptions"])
         if not all(isinstance(part, dict) and all(isinstance(v, str) for v in part.values()) for part in parts):
@@ -179,6 +182,12 @@ def _source_paths(root: Any) -> list[list]:
         return [[str(Path(folder, name).resolve())] for name in SOURCE_FILES]
     archive = getattr(getattr(root, "zipfile", None), "filename", None)
     return [[str(Path(archive).resolve())]] if archive else []
+
+
+def _is_stamp(row: Any) -> bool:
+    """``[path, size, modification time]`` as a table records them (a path string, two integers)."""
+    return (isinstance(row, list) and len(row) == 3 and isinstance(row[0], str)
+            and all(isinstance(x, int) and not isinstance(x, bool) for x in row[1:]))
 
 
 def _stamps(rows: list) -> list[list]:
