@@ -9,7 +9,7 @@ every verb sense's hypernyms and the verb exception list once through nltk's rea
 :func:`load_verb_table` keeps them as JSON in Tabula's data folder, stamped with the size and
 modification time of the files they came from, and reads the table while those are unchanged. A
 missing, stale or unreadable table is derived again. The answers are nltk's, word for word
-(tests/test_language_wordnet.py compares them).
+(tests/test_language_verbtable.py compares them).
 """
 
 from __future__ import annotations
