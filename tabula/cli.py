@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from typing import Sequence
 
@@ -22,6 +23,12 @@ those in :data:`ELSEWHERE`."""
 
 ELSEWHERE = {"serve": "tabula.studio.command"}
 """Subcommands whose module lives beside what it starts (the studio sits above tabula.commands)."""
+
+
+BLAS_THREADS = {"OPENBLAS_NUM_THREADS": "1"}
+"""Set for a command's process unless the caller set them: numpy (which shapely loads) starts OpenBLAS
+with a thread per core that spins between calls, and Tabula makes no BLAS call (measured: 0.15 s of CPU per
+``tabula synthesize`` on 2 cores, README.md, "Command line")."""
 
 
 def _command_module(name: str):
@@ -57,6 +64,8 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status (0 ok, 1 a negative answer, 2 bad input)."""
     argv = sys.argv[1:] if argv is None else list(argv)
+    for variable, value in BLAS_THREADS.items():
+        os.environ.setdefault(variable, value)
     chosen = argv[0] if argv and argv[0] in COMMANDS else None
     parser = build_parser(chosen)
     args = parser.parse_args(argv)

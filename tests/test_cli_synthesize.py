@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import runpy
 import subprocess
 import sys
@@ -146,3 +147,28 @@ def test_a_plain_synthesis_imports_neither_networkx_nor_scipy():
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "[]"
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="counts threads through Linux's /proc")
+@pytest.mark.parametrize("preset", [None, "2"])
+def test_a_command_runs_blas_on_one_thread_unless_told(preset):
+    """numpy's OpenBLAS (loaded through shapely) spins a thread per core between calls; Tabula makes no BLAS
+    call, so a command runs it on one thread (0.15 s of CPU per synthesis on 2 cores), unless the caller set
+    OPENBLAS_NUM_THREADS, which is kept."""
+    script = (
+        "import contextlib, io, os\n"
+        "from tabula.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    code = main(['synthesize', {str(EXAMPLES_DIR / 'groceries.json')!r}])\n"
+        "import numpy\n"
+        "print(code, os.environ['OPENBLAS_NUM_THREADS'], len(os.listdir('/proc/self/task')))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if preset is not None:
+        env["OPENBLAS_NUM_THREADS"] = preset
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, env=env)
+    assert done.returncode == 0, done.stderr
+    code, value, threads = done.stdout.split()
+    assert (code, value) == ("0", preset or "1")
+    if preset is None:
+        assert threads == "1"
