@@ -27,7 +27,7 @@ ELSEWHERE = {"serve": "tabula.studio.command"}
 
 BLAS_THREADS = {"OPENBLAS_NUM_THREADS": "1"}
 """Set for a command's process unless the caller set them: numpy (which shapely loads) starts OpenBLAS
-with a thread per core that spins between calls, and Tabula makes no BLAS call (measured: 0.15 s of CPU per
+with a thread per core that spins between calls, and Tabula makes no BLAS call (measured: 0.2-0.25 s of CPU per
 ``tabula synthesize`` on 2 cores, README.md, "Command line")."""
 
 

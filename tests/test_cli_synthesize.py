@@ -153,7 +153,7 @@ def test_a_plain_synthesis_imports_neither_networkx_nor_scipy():
 @pytest.mark.parametrize("preset", [None, "2"])
 def test_a_command_runs_blas_on_one_thread_unless_told(preset):
     """numpy's OpenBLAS (loaded through shapely) spins a thread per core between calls; Tabula makes no BLAS
-    call, so a command runs it on one thread (0.15 s of CPU per synthesis on 2 cores), unless the caller set
+    call, so a command runs it on one thread (0.2-0.25 s of CPU per synthesis on 2 cores), unless the caller set
     OPENBLAS_NUM_THREADS, which is kept."""
     script = (
         "import contextlib, io, os\n"
