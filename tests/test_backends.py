@@ -114,6 +114,27 @@ def test_reference_recordings_agree_with_astar(example):
     assert results["cpsat"].cost.total == example.astar_cost
 
 
+@pytest.mark.parametrize("example", reference_examples(), ids=lambda e: e.id)
+def test_z3_answers_alike_on_its_smt_and_sat_cores(example):
+    """Z3 runs on its SMT core by default (faster on these models); its SAT core is kept as an option, and
+    both prove the same trace."""
+    from tabula.synthesis.backends.z3 import Z3Backend
+
+    smt = Z3Backend(core="smt", exact_bound=False).solve(example.problem)
+    sat = Z3Backend(core="sat", exact_bound=False).solve(example.problem)
+    assert smt.status is sat.status is Status.optimal
+    assert (smt.trace, smt.cost) == (sat.trace, sat.cost)
+    assert smt.cost.total == example.astar_cost
+
+
+def test_an_unknown_z3_core_is_bad_input_naming_it():
+    from tabula.errors import InputError
+    from tabula.synthesis.backends.z3 import Z3Backend
+
+    with pytest.raises(InputError, match=r"^core: .*smt, sat \(got 'lp'\)"):
+        Z3Backend(core="lp")
+
+
 def _example_problems():
     from conftest import EXAMPLES
 

@@ -1,7 +1,8 @@
 """Z3 backend: the bounded encoding (:mod:`tabula.synthesis.bounded`) solved by Z3.
 
-The pseudo-Boolean model is handed to one incremental Z3 solver for ``QF_FD`` (its SAT core with
-native cardinality and pseudo-Boolean constraints) as SMT-LIB 2 text in Z3's dialect (:mod:`.smtlib`:
+The pseudo-Boolean model is handed to one incremental Z3 solver (its SMT core by default, which takes these
+models in faster than its SAT core with native cardinality constraints, ``core="sat"``; encodings/README.md)
+as SMT-LIB 2 text in Z3's dialect (:mod:`.smtlib`:
 clauses, ``(_ pbeq ...)`` for one-hot rows and linear equalities, ``(_ at-most 1 ...)`` for distinct
 first visits), parsed by Z3 itself, an order of magnitude faster than building the same terms through
 the Python API; each later solve parses only the constraints added since.
@@ -34,6 +35,7 @@ import time
 import z3  # at module top: a missing package fails the import (registry)
 from z3 import z3core
 
+from tabula.errors import InputError
 from tabula.synthesis.backends.smtlib import SmtLibSink
 from tabula.synthesis.backends.z3_child import optimize
 from tabula.synthesis.bounded.analysis import Analysis
@@ -44,7 +46,7 @@ from tabula.synthesis.bounded.pb import Formula, Objective, normalize
 from tabula.synthesis.problem import TraceProblem
 from tabula.synthesis.result import Status
 
-__all__ = ["Z3Backend", "Z3Run", "WATCHDOG_GRACE"]
+__all__ = ["Z3Backend", "Z3Run", "WATCHDOG_GRACE", "CORES", "new_solver"]
 
 WATCHDOG_GRACE = 0.25
 """Seconds past its own timeout after which a Z3 check is interrupted (Z3 does not always stop)."""
@@ -81,6 +83,24 @@ def _check(solver, seconds: float, *assumptions) -> object:
         timer.cancel()
 
 
+CORES = ("smt", "sat")
+"""Z3's solvers a run can use: ``smt``, its CDCL(T) core with relevancy propagation off (``SimpleSolver``), or
+``sat``, its SAT core with native cardinality and pseudo-Boolean constraints (``SolverFor("QF_FD")``)."""
+
+
+def new_solver(core: str, seed: int) -> z3.Solver:
+    """An incremental Z3 solver of the given core (:data:`CORES`), seeded."""
+    if core == "smt":
+        solver = z3.SimpleSolver()
+        solver.set("relevancy", 0)  # every atom is a Boolean of the model: nothing to gain from relevancy
+    elif core == "sat":
+        solver = z3.SolverFor("QF_FD")
+    else:
+        raise ValueError(f"core must be one of {CORES}, not {core!r}")
+    solver.set("random_seed", seed)
+    return solver
+
+
 class Z3Run:
     """One Z3 model of one problem at one bound, kept as SMT-LIB text that each solve parses (a
     :class:`~tabula.synthesis.bounded.driver.SolverRun`)."""
@@ -89,7 +109,8 @@ class Z3Run:
     caps_cost = False  # measured: a cost cap slows the MaxSAT engine down many times over; a probe is a cap anyway
 
     def __init__(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool, *,
-                 seed: int, deadline: float | None = None) -> None:
+                 seed: int, deadline: float | None = None, core: str = "smt") -> None:
+        self.core = core
         self.sink = SmtLibSink(dialect="z3", named=False)
         self.formula = Formula(self.sink, problem)
         self.formula.pool.deadline = deadline
@@ -101,6 +122,7 @@ class Z3Run:
         self.hints: list[int] = []
         self.objective_bound: int | None = None
         self.probes = 0
+        self._bool_sort: z3.BoolSortRef | None = None
         self._bools: dict[int, z3.BoolRef] = {}
         """``_bools[var]``: the Z3 constant of variable ``var``, made once (making one per lookup cost more
         than the lookup itself)."""
@@ -233,8 +255,7 @@ class Z3Run:
     def _synced(self):
         """The incremental solver, holding every constraint of the encoding so far (only new text is parsed)."""
         if self.solver is None:
-            self.solver = z3.SolverFor("QF_FD")  # Booleans and pseudo-Boolean constraints: the SAT core
-            self.solver.set("random_seed", self.seed)
+            self.solver = new_solver(self.core, self.seed)
         decls, body = self.sink.decls, self.sink.body
         d0, b0 = self.sent
         if (d0, b0) != (len(decls), len(body)):
@@ -251,10 +272,16 @@ class Z3Run:
             solver.set_initial_value(self._bool(abs(lit)), z3.BoolVal(lit > 0))
 
     def _bool(self, var: int) -> z3.BoolRef:
-        """The Z3 constant of variable ``var`` (by its symbol), made on first use."""
+        """The Z3 constant of variable ``var`` (by its symbol), made on first use through Z3's C API (``z3.Bool``
+        makes a sort object per call: a third of the decoding time)."""
         found = self._bools.get(var)
         if found is None:
-            found = self._bools[var] = z3.Bool(self.sink.symbols[var])
+            ctx = z3.main_ctx()  # where z3.Bool makes them, and every solver here lives
+            if self._bool_sort is None:
+                self._bool_sort = z3.BoolSort(ctx)
+            ref = ctx.ref()
+            symbol = z3core.Z3_mk_string_symbol(ref, self.sink.symbols[var])
+            found = self._bools[var] = z3.BoolRef(z3core.Z3_mk_const(ref, symbol, self._bool_sort.ast), ctx)
         return found
 
     def _read(self, model) -> None:
@@ -282,10 +309,14 @@ class Z3Backend(BoundedBackend):
 
     name = "z3"
 
-    def __init__(self, *, time_limit: float = 60.0, seed: int = 0, exact_bound: bool = True) -> None:
+    def __init__(self, *, time_limit: float = 60.0, seed: int = 0, exact_bound: bool = True,
+                 core: str = "smt") -> None:
         super().__init__(time_limit=time_limit, exact_bound=exact_bound)
+        if core not in CORES:
+            raise InputError("core", core, f"Z3's core must be one of {', '.join(CORES)}")
         self.seed = seed
+        self.core = core
 
     def new_run(self, problem: TraceProblem, analysis: Analysis, N: int, relaxed: bool,
                 deadline: float | None = None) -> Z3Run:
-        return Z3Run(problem, analysis, N, relaxed, seed=self.seed, deadline=deadline)
+        return Z3Run(problem, analysis, N, relaxed, seed=self.seed, deadline=deadline, core=self.core)
