@@ -88,17 +88,35 @@ CORES = ("smt", "sat")
 ``sat``, its SAT core with native cardinality and pseudo-Boolean constraints (``SolverFor("QF_FD")``)."""
 
 
+SMT_PREPROCESSING_OFF = ("propagate_values", "solve_eqs", "elim_unconstrained")
+"""The SMT core's preprocessing steps a model here does not need (its constraints are clauses over free
+Booleans and a few pseudo-Boolean sums; nothing to substitute). Measured on the reference suite's final models:
+the first checks took 122-137 ms without them against 193-197 ms with them, the same answers."""
+
+
 def new_solver(core: str, seed: int) -> z3.Solver:
     """An incremental Z3 solver of the given core (:data:`CORES`), seeded."""
     if core == "smt":
         solver = z3.SimpleSolver()
         solver.set("relevancy", 0)  # every atom is a Boolean of the model: nothing to gain from relevancy
+        for step in SMT_PREPROCESSING_OFF:
+            solver.set(step, False)
     elif core == "sat":
         solver = z3.SolverFor("QF_FD")
     else:
         raise ValueError(f"core must be one of {CORES}, not {core!r}")
     solver.set("random_seed", seed)
     return solver
+
+
+def _one_assertion(decls: list[str], body: list[str]) -> str:
+    """The declarations, then the body's assertions as one ``(assert (and ...))`` (comments dropped): Z3's SMT
+    core takes one conjunction in far faster than as many assertions (measured on the reference suite's models:
+    115 against 195 ms to parse and assert, and a faster first check, 224 against 299 ms)."""
+    parts = [line[8:-1] for line in body if line.startswith("(assert ")]
+    if not parts:
+        return "\n".join(decls)
+    return "\n".join(decls) + "\n(assert (and " + " ".join(parts) + "))"
 
 
 class Z3Run:
@@ -244,7 +262,6 @@ class Z3Run:
     def satisfy(self, seconds: float) -> tuple[Status, Solution | None]:
         """Check the constraints so far with one incremental solver (only new text is parsed)."""
         solver = self._synced()
-        self._warm(solver)
         answer = _check(solver, seconds)
         if answer == z3.sat:
             self._read(solver.model())
@@ -259,17 +276,16 @@ class Z3Run:
         decls, body = self.sink.decls, self.sink.body
         d0, b0 = self.sent
         if (d0, b0) != (len(decls), len(body)):
-            self.solver.from_string("\n".join(decls[d0:] + body[b0:]))
+            self.solver.from_string(_one_assertion(decls[d0:], body[b0:]))
             self.sent = (len(decls), len(body))
         return self.solver
 
     def hint(self, lits) -> None:
-        """A warm start: the next checks start from these values (``set_initial_value``)."""
+        """A first model to check (:meth:`_hinted`, under these literals as assumptions). Not an initial value of
+        later checks: measured on six ladder rungs, starting the tie-breaking checks from the best trace's values
+        (``set_initial_value``) took 4.7 s where starting without them took 3.8 s, and on the reference suite
+        it cost more than the checks it was to speed up."""
         self.hints = [lit for lit in dict.fromkeys(lits) if abs(lit) > 1]
-
-    def _warm(self, solver) -> None:
-        for lit in self.hints:
-            solver.set_initial_value(self._bool(abs(lit)), z3.BoolVal(lit > 0))
 
     def _bool(self, var: int) -> z3.BoolRef:
         """The Z3 constant of variable ``var`` (by its symbol), made on first use through Z3's C API (``z3.Bool``
