@@ -88,19 +88,11 @@ CORES = ("smt", "sat")
 ``sat``, its SAT core with native cardinality and pseudo-Boolean constraints (``SolverFor("QF_FD")``)."""
 
 
-SMT_PREPROCESSING_OFF = ("propagate_values", "solve_eqs", "elim_unconstrained")
-"""The SMT core's preprocessing steps a model here does not need (its constraints are clauses over free
-Booleans and a few pseudo-Boolean sums; nothing to substitute). Measured on the reference suite's final models:
-the first checks took 122-137 ms without them against 193-197 ms with them, the same answers."""
-
-
 def new_solver(core: str, seed: int) -> z3.Solver:
     """An incremental Z3 solver of the given core (:data:`CORES`), seeded."""
     if core == "smt":
         solver = z3.SimpleSolver()
         solver.set("relevancy", 0)  # every atom is a Boolean of the model: nothing to gain from relevancy
-        for step in SMT_PREPROCESSING_OFF:
-            solver.set(step, False)
     elif core == "sat":
         solver = z3.SolverFor("QF_FD")
     else:
