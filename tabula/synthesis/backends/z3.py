@@ -61,6 +61,12 @@ settle every reference recording and most rungs in a fraction of it; on a sum of
 just below the optimum ran past 17 s where MaxRes proves it)."""
 
 
+PROBE_GAP = 2
+"""Open values (best value minus proved bound) up to which the probes go on past their share of the time: one or
+two probes settle them (measured on the ladder: r8 c2 had its cost proved and one length probe left when the share
+ran out, and the MaxSAT engine did not finish in the 7.5 s left)."""
+
+
 def _next_probe(floor: int, value: int, step: int) -> int:
     """The bound of the next "anything cheaper?" probe, between ``floor`` (proved) and ``value - 1``:
     ``value - step`` while no probe was refused (``step`` doubles after each success: a good hint is
@@ -154,11 +160,11 @@ class Z3Run:
         floored = True  # every level so far ended at its floor: the next floor holds
         for n, (terms, floor) in enumerate(zip(objective.levels, objective.floors)):
             offset, norm = normalize(terms)
-            proved, value, best = self._level(norm, offset, floor if floored else None, best, held, probing)
+            proved, value, best = self._level(norm, offset, floor if floored else None, best, held, probing, deadline)
             floored = floored and floor is not None and value == floor
             if n == 0:
                 self.objective_bound = proved
-            if proved < value:  # the probes ran out of their share of the time
+            if proved < value:  # the probes ran out of their share of the time (or of all of it)
                 return self._core_guided(objective, best, deadline)
             held.append(self._bound(norm, value - offset))
         return Status.optimal, best
@@ -190,11 +196,13 @@ class Z3Run:
                          f"(assert-soft {names[x]} :weight {-c})" for c, x in norm)
 
     def _level(self, norm, offset: int, floor: int | None, best: Solution, held: list,
-               deadline: float) -> tuple[int, int, Solution]:
+               probing: float, deadline: float) -> tuple[int, int, Solution]:
         """Minimise ``offset + sum(c * x)`` from the current model: probe the proven ``floor`` first (a
         tight floor is met in one step), then below the best value by 1, 2, 4, ... and, once a probe other than
-        the floor's is refused, bisect (:func:`_next_probe`). Returns the proved lower bound (equal to the value
-        when optimal), the best value and its trace."""
+        the floor's is refused, bisect (:func:`_next_probe`). Probes start until ``probing``, or until
+        ``deadline`` while at most :data:`PROBE_GAP` values are left open (the MaxSAT engine, which starts
+        over, would have to prove the same bound). Returns the proved lower bound (equal to the value when
+        optimal), the best value and its trace."""
         value = offset + sum(c for c, x in norm if self.value(x))
         lowest = offset + sum(c for c, _ in norm if c < 0)  # no sum is below this
         proved = lowest if floor is None else max(lowest, floor)
@@ -202,7 +210,7 @@ class Z3Run:
         step = 1
         while proved < value:
             probe = proved if at_floor else _next_probe(proved, value, step)
-            answer = self._probe(norm, probe - offset, held, deadline)
+            answer = self._probe(norm, probe - offset, held, deadline if value - proved <= PROBE_GAP else probing)
             if answer is None:
                 break
             if answer:
