@@ -114,10 +114,16 @@ def test_reference_recordings_agree_with_astar(example):
     assert results["cpsat"].cost.total == example.astar_cost
 
 
-@pytest.mark.parametrize("example", reference_examples(), ids=lambda e: e.id)
+def _every_fourth(examples):
+    """Every fourth example in the default run (the largest, T29, among them), the rest under ``-m slow``."""
+    return [pytest.param(e, id=e.id, marks=() if k % 4 == 0 or e.id.startswith("T29") else pytest.mark.slow)
+            for k, e in enumerate(examples)]
+
+
+@pytest.mark.parametrize("example", _every_fourth(reference_examples()))
 def test_z3_answers_alike_on_its_smt_and_sat_cores(example):
     """Z3 runs on its SMT core by default (faster on these models); its SAT core is kept as an option, and
-    both prove the same trace."""
+    both prove the same trace (every reference recording in the slow run)."""
     from tabula.synthesis.backends.z3 import Z3Backend
 
     smt = Z3Backend(core="smt", exact_bound=False).solve(example.problem)

@@ -150,11 +150,9 @@ def test_a_plain_synthesis_imports_neither_networkx_nor_scipy():
 
 
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="counts threads through Linux's /proc")
-@pytest.mark.parametrize("preset", [None, "2"])
-def test_a_command_runs_blas_on_one_thread_unless_told(preset):
+def test_a_command_runs_blas_on_one_thread():
     """numpy's OpenBLAS (loaded through shapely) spins a thread per core between calls; Tabula makes no BLAS
-    call, so a command runs it on one thread (0.2-0.25 s of CPU per synthesis on 2 cores), unless the caller set
-    OPENBLAS_NUM_THREADS, which is kept."""
+    call, so a command runs it on one thread (0.2-0.25 s of CPU per synthesis on 2 cores)."""
     script = (
         "import contextlib, io, os\n"
         "from tabula.cli import main\n"
@@ -164,11 +162,18 @@ def test_a_command_runs_blas_on_one_thread_unless_told(preset):
         "print(code, os.environ['OPENBLAS_NUM_THREADS'], len(os.listdir('/proc/self/task')))\n"
     )
     env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
-    if preset is not None:
-        env["OPENBLAS_NUM_THREADS"] = preset
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, env=env)
     assert done.returncode == 0, done.stderr
-    code, value, threads = done.stdout.split()
-    assert (code, value) == ("0", preset or "1")
-    if preset is None:
-        assert threads == "1"
+    assert done.stdout.split() == ["0", "1", "1"]
+
+
+@pytest.mark.parametrize("preset, kept", [(None, "1"), ("2", "2")])
+def test_the_blas_thread_count_a_caller_sets_is_kept(capsys, monkeypatch, preset, kept):
+    if preset is None:  # set, then removed: the test's end restores what the session had
+        monkeypatch.setenv("OPENBLAS_NUM_THREADS", "0")
+        monkeypatch.delenv("OPENBLAS_NUM_THREADS")
+    else:
+        monkeypatch.setenv("OPENBLAS_NUM_THREADS", preset)
+    code, out, err = run(capsys, "validate", EXAMPLES_DIR / "groceries.json")
+    assert code == 0, err
+    assert os.environ["OPENBLAS_NUM_THREADS"] == kept
