@@ -281,6 +281,23 @@ def test_a_schedule_is_reported_never_dropped(run_cli, synthesize, utterance, co
     assert result.code == 0 and any(f"'{schedule}' is a schedule" in line for line in result.err), result.err
 
 
+@pytest.mark.parametrize("utterance, command, word, reason", [
+    ("bring the groceries to the kitchen quickly", "put(groceries, kitchen)", "quickly", "says how"),
+    ("carefully put the toy in the chest", "put(toy, chest)", "carefully", "says how"),
+    ("go fast to the kitchen", "moveTo(kitchen)", "fast", "says how"),
+    ("gently bring the toy to the chest", "put(toy, chest)", "gently", "says how"),
+    ("maybe go to the kitchen", "moveTo(kitchen)", "maybe", "makes it uncertain"),
+])
+def test_a_manner_or_a_hedge_is_reported_never_dropped(run_cli, synthesize, utterance, command, word, reason):
+    """Never silent: the program cannot honour how a thing is done, or that it may not be wanted; each such
+    word is a warning (it was a filler the parser passed over without a word: "walk slowly")."""
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == [command]
+    assert [(w["word"], w["kind"], w["reason"].split(",")[0]) for w in clause["unused"]] == [(word, "word", reason)]
+    result = synthesize("home", utterance, ["home base", "garage", "kitchen"])
+    assert result.code == 0 and any(f"'{word}' {reason}" in line for line in result.err), result.err
+
+
 def test_a_count_past_the_limit_is_reported(run_cli):
     (clause,) = parsed(run_cli, "home", "say hello 50 times")
     assert calls(clause) == ["say(hello)"] and [w["word"] for w in clause["unused"]] == ["50 times"]

@@ -22,7 +22,7 @@ from tabula.model.hints import UnusedWord
 from tabula.language.clauses import Part, SentenceReader
 from tabula.language.counts import find_schedules
 from tabula.language.spans import DETERMINERS
-from tabula.language.words import ASPECT_VERBS, CLOSED_WORDS, LOCATIVE_PREPOSITIONS
+from tabula.language.words import ASPECT_VERBS, CLOSED_WORDS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS
 
 __all__ = ["Suggester", "unused_words", "MAX_SUGGESTIONS"]
 
@@ -32,6 +32,12 @@ MAX_SUGGESTIONS = 3
 _NAME_CUTOFF = 0.66
 _VERB_CUTOFF = 0.8
 _NEAR_BEST = 0.1
+
+
+_MANNER = "says how, which is not supported: the program says what the robot does, at its own speed and care"
+_HEDGE = "makes it uncertain, which is not supported: the program does it anyway (say 'if ...' for a condition)"
+_SAID_OF = {**{w: _MANNER for w in MANNER_WORDS}, **{w: _HEDGE for w in HEDGES}}
+"""Why a manner word or a hedge is reported (each a word of its own, never a name's suggestion)."""
 
 
 def _close(word: str, choices: Sequence[str], cutoff: float) -> list[str]:
@@ -138,7 +144,12 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
     entity_starts = {e.start for e in reader.entities}
     loose = []
     for k in range(part.start, part.end):
-        if k in skip or not _is_content(reader, k) or _frame(reader, k):
+        if k in skip:
+            continue
+        if reader.word(k) in _SAID_OF:  # passed over like a grammar word, but it asked for something
+            found.append((k, UnusedWord(word=reader.word(k) or "", kind="word", reason=_SAID_OF[reader.word(k)])))
+            continue
+        if not _is_content(reader, k) or _frame(reader, k):
             continue
         if k in heads:
             found.append((k, UnusedWord(word=heads[k], kind="verb", suggestions=suggest.lemmas_for(heads[k]))))

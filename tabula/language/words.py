@@ -9,6 +9,8 @@ __all__ = [
     "MULTIWORD_SUBORDINATORS",
     "SEQUENCE_FILLERS",
     "FILLERS",
+    "MANNER_WORDS",
+    "HEDGES",
     "PRONOUNS",
     "ADDRESSEES",
     "NOT_VERBS",
@@ -63,11 +65,24 @@ SEQUENCE_FILLERS = frozenset({("after", "that"), ("after", "this"), ("before", "
 FILLERS = frozenset(
     {
         "please", "kindly", "now", "then", "also", "just", "first", "next", "finally", "afterwards",
-        "and", "or", "so", "ok", "okay", "hey", "hi", "robot", "again", "too", "really", "quickly",
-        "carefully", "slowly", "immediately", "right", "always", "maybe", "thanks", "thank",
+        "and", "or", "so", "ok", "okay", "hey", "hi", "robot", "again", "too", "really",
+        "immediately", "right", "always", "thanks", "thank",
     }
 )
-"""Words that never head a command, even if WordNet lists a verb sense for them ("please")."""
+"""Words that never head a command, even if WordNet lists a verb sense for them ("please"); with
+:data:`MANNER_WORDS` and :data:`HEDGES`, which the reader passes over the same way but reports."""
+
+MANNER_WORDS = frozenset(
+    {
+        "quickly", "slowly", "carefully", "gently", "quietly", "softly", "loudly", "safely", "fast", "hurriedly",
+        "cautiously", "calmly", "silently", "smoothly", "properly", "neatly", "politely", "asap",
+    }
+)
+"""Words that say how to do something: a program says what the robot does, not how, so each is reported
+(docs/language.md, "Unused words"), never dropped as a filler."""
+
+HEDGES = frozenset({"maybe", "perhaps", "possibly", "probably"})
+"""Words that make a command uncertain: the program does it whatever they say, so each is reported."""
 
 PRONOUNS = frozenset(
     {
@@ -95,6 +110,8 @@ NOT_VERBS = frozenset(
     }
     | SUBORDINATORS
     | FILLERS
+    | MANNER_WORDS
+    | HEDGES
     | PRONOUNS
 )
 """Words that are never taken for a verb, whatever WordNet says ("do", "back", "home")."""
