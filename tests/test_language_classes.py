@@ -298,6 +298,29 @@ def test_a_manner_or_a_hedge_is_reported_never_dropped(run_cli, synthesize, utte
     assert result.code == 0 and any(f"'{word}' {reason}" in line for line in result.err), result.err
 
 
+@pytest.mark.parametrize("utterance, command, forbidden", [
+    ("bring the groceries and the toy to the kitchen, except the toy", "put(groceries, kitchen)", "put(toy, kitchen)"),
+    ("bring the groceries and the toy to the kitchen but not the toy", "put(groceries, kitchen)", "put(toy, kitchen)"),
+])
+def test_an_item_said_and_then_excluded_is_not_delivered(run_cli, synthesize, utterance, command, forbidden):
+    """The exclusion wins over the list it corrects: the toy is neither delivered nor reported as taken by
+    nothing (after a comma, "except" was read as a verb: the toy went to the kitchen with a false warning)."""
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == [command]
+    assert [c["kind"] for c in clause["constraints"]] == ["forbid"] and clause["unused"] == []
+    result = synthesize("home", utterance, ["home base", "garage", "bedroom", "kitchen"])
+    text = "\n".join(result.out)
+    assert result.code == 0 and command in text and "put(toy" not in text.split("keeps:")[0], result.out
+    assert f"keeps: always !{forbidden}" in text, result.out
+
+
+def test_excluding_the_only_item_is_a_contradiction_with_a_reason(run_cli, synthesize):
+    (clause,) = parsed(run_cli, "home", "bring the toy to the kitchen but not the toy")
+    assert calls(clause) == ["put(toy, kitchen)"]  # kept: dropping it would say nothing
+    result = synthesize("home", "bring the toy to the kitchen but not the toy", ["home base", "bedroom", "kitchen"])
+    assert result.code == 1 and result.err, (result.out, result.err)
+
+
 def test_a_count_past_the_limit_is_reported(run_cli):
     (clause,) = parsed(run_cli, "home", "say hello 50 times")
     assert calls(clause) == ["say(hello)"] and [w["word"] for w in clause["unused"]] == ["50 times"]

@@ -402,8 +402,19 @@ class VerbReader:
         text = ctx.text_from(ctx.verb.index)
         constraints = ([Constraint(kind="avoid", places=_unique(avoid), text=text)] if avoid else []) + [
             Constraint(kind="forbid", action=c, text=text) for c in _unique(forbid)]
-        return replace(reading, constraints=reading.constraints + tuple(constraints), avoided=_unique(avoid),
+        return replace(reading, commands=self._without_excluded_items(reading.commands, excluded),
+                       constraints=reading.constraints + tuple(constraints), avoided=_unique(avoid),
                        quiet=reading.quiet | frozenset(excluded), unused=reading.unused + tuple(reports))
+
+    def _without_excluded_items(self, commands: Sequence[CommandHint], excluded: list[EntityMatch]) -> tuple:
+        """The commands but those of an item said and then excluded ("bring the groceries and the toy, but not
+        the toy": only the groceries), unless that would leave none (the constraint then makes the
+        contradiction an infeasible problem with its reason, never a silent drop)."""
+        def excluded_item(call: ActionCall) -> bool:
+            return any(self._swap(call, e) == call for e in excluded)
+
+        kept = tuple(h for h in commands if not all(excluded_item(a) for a in h.alternatives))
+        return kept if kept else tuple(commands)
 
     def _swap(self, call: ActionCall, entity: EntityMatch) -> ActionCall | None:
         """``call`` with its first argument of ``entity``'s categories replaced by it."""

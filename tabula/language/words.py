@@ -105,7 +105,7 @@ NOT_VERBS = frozenset(
         "had", "can", "could", "will", "would", "shall", "should", "may", "might", "must", "let",
         "to", "of", "in", "on", "at", "by", "for", "with", "from", "into", "onto", "about", "around",
         "over", "under", "through", "inside", "outside", "near", "behind", "between", "across", "along",
-        "up", "down", "out", "off", "away", "back", "home", "but", "because", "as", "than", "while",
+        "up", "down", "out", "off", "away", "back", "home", "but", "because", "as", "than", "while", "except",
         "yes", "yeah", "nope", "hello", "goodbye", "bye",
     }
     | SUBORDINATORS
