@@ -321,6 +321,37 @@ def test_excluding_the_only_item_is_a_contradiction_with_a_reason(run_cli, synth
     assert result.code == 1 and result.err, (result.out, result.err)
 
 
+@pytest.mark.parametrize("utterance, time", [
+    ("at 5 pm, go to the kitchen", "at 5 pm"),
+    ("go to the kitchen at 5:30", "at 5:30"),  # was silent: the digits and the colon are no words
+    ("go to the kitchen at 7 o'clock", "at 7 o'clock"),
+    ("go to the kitchen at noon", "at noon"),  # was "'noon' is no place"
+    ("go to the kitchen tomorrow", "tomorrow"),
+    ("go to the kitchen in the morning", "in the morning"),
+    ("go to the kitchen on monday", "on monday"),
+    ("go to the kitchen in 10 minutes", "in 10 minutes"),  # was silent
+    ("in a few minutes go to the kitchen", "in a few minutes"),
+    ("go to the kitchen later", "later"),  # was silent: a grammar word
+])
+def test_a_time_is_reported_never_dropped(run_cli, synthesize, utterance, time):
+    """Never silent: a program runs when it is started or on its event, so a time said for a command is a
+    warning, shown as typed."""
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == ["moveTo(kitchen)"]
+    assert [(w["word"], w["reason"].startswith("is a time")) for w in clause["unused"]] == [(time, True)]
+    result = synthesize("home", utterance, ["home base", "kitchen"])
+    assert result.code == 0 and any(f"'{time}' is a time" in line or f'"{time}" is a time' in line
+                                    for line in result.err), result.err
+
+
+def test_a_time_inside_quoted_speech_is_said():
+    from tabula.language import parse_utterance
+    from tabula.model.load import load_domain
+
+    hints = parse_utterance("say 'see you at 5 pm tomorrow'", load_domain("home"))
+    assert [w.word for c in hints.clauses for w in c.unused] == []
+
+
 def test_a_count_past_the_limit_is_reported(run_cli):
     (clause,) = parsed(run_cli, "home", "say hello 50 times")
     assert calls(clause) == ["say(hello)"] and [w["word"] for w in clause["unused"]] == ["50 times"]

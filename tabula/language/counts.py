@@ -7,12 +7,14 @@ ends the span of the command it follows; unquoted speech stops before it ("say h
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Protocol
 
 from tabula.language.words import COUNT_NOUNS, COUNT_WORDS, NUMBERS
 
-__all__ = ["Count", "count_at", "count_start", "find_count", "schedule_at", "find_schedules", "SCHEDULE_UNITS"]
+__all__ = ["Count", "count_at", "count_start", "find_count", "schedule_at", "find_schedules", "SCHEDULE_UNITS",
+           "time_at", "find_times"]
 
 SCHEDULE_UNITS = frozenset({"second", "seconds", "minute", "minutes", "hour", "hours", "day", "days", "week", "weeks",
                             "morning", "mornings", "evening", "evenings", "night", "nights"})
@@ -59,6 +61,65 @@ def schedule_at(reader: _Words, i: int) -> int | None:
     if _number(reader.word(j)) is not None or reader.word(j) in ("other", "few"):
         j += 1
     return j + 1 if reader.word(j) in SCHEDULE_UNITS else None
+
+
+TIME_WORDS = frozenset({"today", "tonight", "tomorrow", "yesterday", "later", "soon", "shortly"})
+"""Words that say when, alone: "go to the kitchen tomorrow"."""
+
+DAY_NAMES = frozenset({d + s for d in ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday",
+                                       "weekend", "weekday") for s in ("", "s")})
+DAY_PARTS = frozenset({"morning", "afternoon", "evening", "night"})
+CLOCK_WORDS = frozenset({"noon", "midnight", "dawn", "dusk", "sunrise", "sunset", "bedtime", "lunchtime", "dinnertime"})
+MERIDIEM = frozenset({"am", "pm", "o'clock", "oclock"})
+DELAY_UNITS = frozenset({"second", "seconds", "minute", "minutes", "hour", "hours", "day", "days", "week", "weeks"})
+_CLOCK_TOKEN = re.compile(r"\d{1,2}(?:am|pm)")
+
+
+def _clock_end(reader: _Words, j: int) -> int | None:
+    """The end of a clock time at token ``j``: "5pm", "5 pm", "7 o'clock", "5:30", "5:30 pm"."""
+    word = reader.word(j)
+    if word is not None and _CLOCK_TOKEN.fullmatch(word):
+        return j + 1
+    if _number(word) is None:
+        return None
+    if reader.word(j + 1) in MERIDIEM:
+        return j + 2
+    if reader.word(j + 1) is None and _number(reader.word(j + 2)) is not None:  # "5:30" (the colon is no word)
+        return j + 4 if reader.word(j + 3) in MERIDIEM else j + 3
+    return None
+
+
+def time_at(reader: _Words, i: int) -> int | None:
+    """The end of a time starting at token ``i`` (a clock time, a day, a part of a day, a delay or a duration:
+    "at 5 pm", "tomorrow", "on monday", "in the morning", "in 10 minutes", "for an hour"), or None."""
+    word, nxt = reader.word(i), reader.word(i + 1)
+    if word in TIME_WORDS or word in DAY_NAMES:
+        return i + 1
+    if (word == "this" and nxt in DAY_PARTS) or (word == "on" and nxt in DAY_NAMES) or (word == "at" and nxt == "night"):
+        return i + 2
+    if word in ("at", "around", "by") and nxt in CLOCK_WORDS:
+        return i + 2
+    if word == "in" and nxt == "the" and reader.word(i + 2) in DAY_PARTS:
+        return i + 3
+    if word in ("in", "for", "within"):
+        j = i + 1 + (nxt == "a" and reader.word(i + 2) == "few")
+        if reader.word(j) in ("a", "an", "few") or _number(reader.word(j)) is not None:
+            return j + 2 if reader.word(j + 1) in DELAY_UNITS else None
+    return _clock_end(reader, i + 1 if word in ("at", "around", "by") else i)
+
+
+def find_times(reader: _Words, start: int, end: int) -> list[tuple[int, int]]:
+    """The times among tokens ``start`` to ``end``, as (start, end) token ranges, none inside another."""
+    found: list[tuple[int, int]] = []
+    i = start
+    while i < end:
+        stop = time_at(reader, i)
+        if stop is not None and stop <= end:
+            found.append((i, stop))
+            i = stop
+        else:
+            i += 1
+    return found
 
 
 def find_schedules(reader: _Words, start: int, end: int) -> list[tuple[int, int]]:

@@ -20,7 +20,7 @@ from typing import Callable, Iterable, Sequence
 
 from tabula.model.hints import UnusedWord
 from tabula.language.clauses import Part, SentenceReader
-from tabula.language.counts import find_schedules
+from tabula.language.counts import find_schedules, find_times
 from tabula.language.spans import DETERMINERS
 from tabula.language.words import ASPECT_VERBS, CLOSED_WORDS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS
 
@@ -36,6 +36,8 @@ _NEAR_BEST = 0.1
 
 _MANNER = "says how, which is not supported: the program says what the robot does, at its own speed and care"
 _HEDGE = "makes it uncertain, which is not supported: the program does it anyway (say 'if ...' for a condition)"
+_TIME = ("is a time, which is not supported: the program runs when it is started, or on its event "
+         "(say 'when ...' for an event)")
 _SAID_OF = {**{w: _MANNER for w in MANNER_WORDS}, **{w: _HEDGE for w in HEDGES}}
 """Why a manner word or a hedge is reported (each a word of its own, never a name's suggestion)."""
 
@@ -140,6 +142,12 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
         words = " ".join(reader.word(k) or "" for k in range(i, stop))
         found.append((i, UnusedWord(word=words, kind="word", reason="is a schedule, which is not supported: the "
                                     "program does it once (sketch a loop to repeat it)")))
+        skip = skip | set(range(i, stop))
+    for i, stop in find_times(reader, part.start, part.end):
+        if skip & set(range(i, stop)):
+            continue  # inside quoted speech, a schedule, a name, or already reported
+        said = reader.text[reader.tokens[i].start:reader.tokens[stop - 1].end]  # as typed: "at 5:30"
+        found.append((i, UnusedWord(word=" ".join(said.split()), kind="word", reason=_TIME)))
         skip = skip | set(range(i, stop))
     entity_starts = {e.start for e in reader.entities}
     loose = []
