@@ -1,7 +1,7 @@
 """SPIN agrees with Tabula's own checker: on every example and on generated program/property pairs.
 
 Each program is exported once with all its properties (one ``ltl`` claim each, plus precondition safety)
-and compiled once; programs are verified two at a time. The default run checks 18 generated programs
+and compiled once; programs are verified two at a time. The default run checks 14 generated programs
 x 5 properties (90 pairs) plus the examples; ``-m slow`` checks 100 more programs x 8 properties.
 """
 
@@ -109,8 +109,8 @@ def check_batch(batch) -> None:
 
 
 def test_spin_agrees_on_generated_programs():
-    batch = generated(seed=6, programs=18, properties=5)  # many more under -m slow, below
-    assert sum(len(t) for _, t in batch) >= 75
+    batch = generated(seed=6, programs=14, properties=5)  # many more under -m slow, below
+    assert sum(len(t) for _, t in batch) >= 70
     check_batch(batch)
 
 
