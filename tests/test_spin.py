@@ -2,7 +2,8 @@
 
 Each program is exported once with all its properties (one ``ltl`` claim each, plus precondition safety)
 and compiled once; programs are verified two at a time. The default run checks 14 generated programs
-x 5 properties (70 pairs, and each program's precondition safety) plus the examples; ``-m slow`` checks 100 more programs x 8 properties.
+x 5 properties (70 pairs, and each program's precondition safety) plus the examples; ``-m slow`` checks
+100 more programs x 8 properties.
 """
 
 from __future__ import annotations
