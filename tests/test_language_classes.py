@@ -424,6 +424,11 @@ def test_until_and_unless_are_never_the_branch_condition():
     ("hospital", "ask the visitor whether they would like a brochure", ["say(Would you like a brochure?)"]),
     ("store", "ask the customer where they want to go", ["say(Where do you want to go?)"]),
     ("home", "tell them to wait in the hallway", ["say(Please wait in the hallway.)"]),
+    # someone the world does not know, spoken to: was say('the nurse') and a condition "if she needs help"
+    ("hospital", "ask the nurse if she needs help", ["say(Do you need help?)"]),
+    ("hospital", "ask the customer what they need", ["say(What do you need?)"]),  # was say('the customer what ...')
+    ("hospital", "tell the new porter to wait here", ["say(Please wait here.)"]),
+    ("hospital", "tell the story to the visitor", ["tell(visitor, _)"]),  # no request: "to" and no verb
 ])
 def test_speech_verbs_without_quotes_say_what_is_meant(run_cli, domain, utterance, expected):
     (clause,) = parsed(run_cli, domain, utterance)

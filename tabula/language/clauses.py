@@ -22,6 +22,7 @@ from typing import Literal, Sequence
 from tabula.language.counts import count_start
 from tabula.language.entities import EntityMatch
 from tabula.language.lexicon import Lexicon
+from tabula.language.questions import QUESTION_WORDS
 from tabula.language.tokens import Token, span_text
 from tabula.language.words import (
     ADDRESS_VERBS,
@@ -50,6 +51,8 @@ SPEECH_TRIM = " \t\n.,!?;:\"'“”‘’"
 """Characters trimmed from both ends of speech."""
 
 _ASK_CLAUSE = frozenset({"if", "whether"})
+
+_DETERMINERS = ("the", "a", "an", "this", "that")
 
 
 @dataclass(frozen=True)
@@ -209,9 +212,17 @@ class SentenceReader:
             return self.verb_at(i - 2) == "ask"
         person = self._entity_at.get(i - 1)
         if person is None or person.end != i or "person" not in person.categories:
-            return False
-        j = person.start - 1 - (self.word(person.start - 1) in ("the", "a", "this", "that"))
+            # "ask the nurse if ...": someone the world need not know, spoken to
+            return any(self.word(i - 1 - size) in _DETERMINERS and self.verb_at(i - 2 - size) == "ask"
+                       and self._unnamed(i - size, i) for size in (0, 1))
+        j = person.start - 1 - (self.word(person.start - 1) in _DETERMINERS)
         return self.verb_at(j) == "ask"
+
+    def _unnamed(self, start: int, end: int) -> bool:
+        """Tokens ``start`` to ``end`` are words of no entity but a person."""
+        return all(self.word(k) is not None and self.word(k) not in _ASK_CLAUSE | QUESTION_WORDS
+                   and ("person" in self._entity_at[k].categories if k in self._entity_at else True)
+                   for k in range(start, end))
 
     # ------------------------------------------------------------ parts
 
@@ -379,10 +390,18 @@ class SentenceReader:
         """The index after the person spoken to at ``s`` ("them", "the person"), or None."""
         if self.word(s) in ADDRESSEES:
             return s + 1
-        at = s + 1 if self.word(s) in ("the", "a", "this", "that") else s
+        at = s + 1 if self.word(s) in _DETERMINERS else s
         entity = self._entity_at.get(at)
         if entity is not None and entity.start == at and "person" in entity.categories:
             return entity.end
+        if at == s:
+            return None
+        for size in (1, 2):  # "the nurse if ...", "the new visitor what ...": someone the world need not know
+            k = at + size
+            question = self.word(k) in _ASK_CLAUSE | QUESTION_WORDS
+            request = self.word(k) == "to" and self.verb_at(k + 1) is not None
+            if (question or request) and self._unnamed(at, k):
+                return k
         return None
 
     def _narrative(self, s: int, end: int) -> bool:
