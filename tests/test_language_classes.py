@@ -287,12 +287,15 @@ def test_a_schedule_is_reported_never_dropped(run_cli, synthesize, utterance, co
     ("go fast to the kitchen", "moveTo(kitchen)", "fast", "says how"),
     ("gently bring the toy to the chest", "put(toy, chest)", "gently", "says how"),
     ("maybe go to the kitchen", "moveTo(kitchen)", "maybe", "makes it uncertain"),
+    ("go to the kitchen promptly", "moveTo(kitchen)", "promptly", "says how"),  # any lone -ly word (was an object)
+    ("say hello politely", "say(hello)", "politely", "says how"),  # the speech stops before it
+    ("say hello politely twice", "say(hello)", "politely", "says how"),
 ])
 def test_a_manner_or_a_hedge_is_reported_never_dropped(run_cli, synthesize, utterance, command, word, reason):
     """Never silent: the program cannot honour how a thing is done, or that it may not be wanted; each such
     word is a warning (it was a filler the parser passed over without a word: "walk slowly")."""
     (clause,) = parsed(run_cli, "home", utterance)
-    assert calls(clause) == [command]
+    assert calls(clause) == [command] * (2 if "twice" in utterance else 1)
     assert [(w["word"], w["kind"], w["reason"].split(",")[0]) for w in clause["unused"]] == [(word, "word", reason)]
     result = synthesize("home", utterance, ["home base", "garage", "kitchen"])
     assert result.code == 0 and any(f"'{word}' {reason}" in line for line in result.err), result.err
@@ -342,6 +345,11 @@ def test_a_time_is_reported_never_dropped(run_cli, synthesize, utterance, time):
     result = synthesize("home", utterance, ["home base", "kitchen"])
     assert result.code == 0 and any(f"'{time}' is a time" in line or f'"{time}" is a time' in line
                                     for line in result.err), result.err
+
+
+def test_a_noun_ending_in_ly_is_still_an_unknown_object(run_cli):
+    (clause,) = parsed(run_cli, "home", "bring the family to the kitchen")
+    assert [(w["word"], w["kind"]) for w in clause["unused"]] == [("family", "object")]
 
 
 def test_a_time_inside_quoted_speech_is_said():

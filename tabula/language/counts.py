@@ -11,7 +11,7 @@ import re
 from dataclasses import dataclass
 from typing import Protocol
 
-from tabula.language.words import COUNT_NOUNS, COUNT_WORDS, NUMBERS
+from tabula.language.words import COUNT_NOUNS, COUNT_WORDS, MANNER_WORDS, NUMBERS
 
 __all__ = ["Count", "count_at", "count_start", "find_count", "schedule_at", "find_schedules", "SCHEDULE_UNITS",
            "time_at", "find_times"]
@@ -133,8 +133,20 @@ def find_schedules(reader: _Words, start: int, end: int) -> list[tuple[int, int]
 
 
 def count_start(reader: _Words, start: int, end: int) -> int:
-    """Where a count or a schedule ending the tokens ``start`` to ``end`` begins (``end`` when there is none):
-    unquoted speech stops before either ("say hello every 5 minutes" says "hello")."""
+    """Where a count, a schedule or a manner word ending the tokens ``start`` to ``end`` begins (``end`` when
+    there is none): unquoted speech stops before any ("say hello every 5 minutes", "say hello politely" say
+    "hello"; the manner word is then reported)."""
+    while True:
+        cut = _trailing(reader, start, end)
+        if cut == end:
+            return end
+        end = cut
+
+
+def _trailing(reader: _Words, start: int, end: int) -> int:
+    """Where one manner word, schedule or count ending the tokens ``start`` to ``end`` begins, else ``end``."""
+    if end - 1 > start and reader.word(end - 1) in MANNER_WORDS:
+        return end - 1
     for length in (3, 2):  # "every 10 minutes", "every hour"
         i = end - length
         if i > start and schedule_at(reader, i) == end:

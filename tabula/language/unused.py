@@ -115,6 +115,14 @@ def _kind(reader: SentenceReader, run: list[int], entity_starts: set[int], movin
     return ["word"] * (len(run) - 1) + [last]
 
 
+def _manner_adverb(reader: SentenceReader, run: list[int], kinds: list[str]) -> bool:
+    """A lone unknown *-ly* word outside a noun phrase ("greet them warmly"): a manner, not an object ("the
+    family" has its determiner; "to Italy" is a place)."""
+    word = reader.word(run[0]) or ""
+    return (len(run) == 1 and kinds[0] != "place" and len(word) > 4 and word.endswith("ly")
+            and reader.word(run[0] - 1) not in DETERMINERS)
+
+
 def _runs(indices: list[int]) -> list[list[int]]:
     """Consecutive indices grouped."""
     runs: list[list[int]] = []
@@ -164,7 +172,11 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
         else:
             loose.append(k)
     for run in _runs(loose):
-        for k, kind in zip(run, _kind(reader, run, entity_starts, moving)):
+        kinds = _kind(reader, run, entity_starts, moving)
+        if _manner_adverb(reader, run, kinds):
+            found.append((run[0], UnusedWord(word=reader.word(run[0]) or "", kind="word", reason=_MANNER)))
+            continue
+        for k, kind in zip(run, kinds):
             word = reader.word(k) or ""
             found.append((k, UnusedWord(word=word, kind=kind, suggestions=suggest.names_for(word))))  # type: ignore[arg-type]
     return tuple(_with_suggestions(w, suggest) for _, w in sorted(found, key=lambda f: f[0]))
