@@ -352,6 +352,21 @@ def test_a_noun_ending_in_ly_is_still_an_unknown_object(run_cli):
     assert [(w["word"], w["kind"]) for w in clause["unused"]] == [("family", "object")]
 
 
+@pytest.mark.parametrize("utterance, expected", [
+    ("go home", ["moveTo(home base)"]),
+    ("please come back home", ["moveTo(home base)"]),
+    ("go to the kitchen and then head home", ["moveTo(kitchen)", "moveTo(home base)"]),
+])
+def test_home_after_a_move_is_the_robots_start_place(run_cli, utterance, expected):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected and clause["unused"] == []
+
+
+def test_home_where_someone_else_goes_is_no_place_of_the_robot(run_cli):
+    event, command = parsed(run_cli, "home", "when I get home, bring in the groceries")
+    assert event["detached"] == [] and calls(command) == ["put(groceries, _)"]
+
+
 def test_a_time_inside_quoted_speech_is_said():
     from tabula.language import parse_utterance
     from tabula.model.load import load_domain

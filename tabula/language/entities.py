@@ -55,6 +55,15 @@ def inflected_alike(a: str, b: str) -> bool:
     return a == b or not set(suffix_candidates(a)).isdisjoint(suffix_candidates(b))
 
 
+HOMEWARD = frozenset({"go", "goes", "going", "went", "come", "comes", "coming", "came", "back", "return", "returns",
+                      "returning", "head", "heads", "heading", "get", "walk", "drive", "run", "hurry", "hurries"})
+"""Words after which *home* names the robot's start place: "go home", "come back home", "head home"."""
+
+TO_THE_ROBOT = frozenset({"", "and", "then", "please", "to", "you", "now", "just", "can", "should", "must", "will",
+                          "finally", "afterwards", "later", "always", "also", "first", "next"})
+"""Words before such a move (or none: the clause starts there, or a mark) that leave it said to the robot."""
+
+
 class EntityIndex:
     """The entities one parser recognises, keyed by their stemmed words."""
 
@@ -73,6 +82,9 @@ class EntityIndex:
                 self._add_world(name, own + world.categories_of(name), catalog - present)
                 self._extend(name, world.categories_of(name))
         self._longest = max((len(k) for k in self._names), default=0)
+        start = domain.initial_state().get(domain.location_variable)
+        self._home = self._names.get(self._spell(start)) if isinstance(start, str) else None
+        """The robot's start place (the location's initial value), which *home* after a move word names."""
 
     @property
     def named(self) -> tuple[tuple[str, tuple[str, ...]], ...]:
@@ -120,13 +132,25 @@ class EntityIndex:
         found: list[EntityMatch] = []
         i = 0
         while i < len(tokens):
-            match = self._longest_at(keys, words, i)
+            match = self._longest_at(keys, words, i) or self._home_at(words, i)
             if match is None:
                 i += 1
                 continue
             found.append(match)
             i = match.end
         return found
+
+    def _home_at(self, words: list[str], i: int) -> EntityMatch | None:
+        """*Home* right after move words said to the robot ("go home", "then come back home", "you can head home"):
+        the robot's start place, if it has one; not where someone else goes ("when I get home": the speaker)."""
+        if self._home is None or words[i] != "home":
+            return None
+        j = i - 1
+        while j >= 0 and words[j] in HOMEWARD:
+            j -= 1
+        if j == i - 1 or (j >= 0 and words[j] not in TO_THE_ROBOT):
+            return None
+        return EntityMatch(self._home[0], self._home[1], i, i + 1)
 
     def _longest_at(self, keys: list[str | None], words: list[str], i: int) -> EntityMatch | None:
         """The longest name starting at word ``i``, if any: its stems are the window's, and each of its words
