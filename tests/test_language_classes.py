@@ -443,6 +443,8 @@ def test_until_and_unless_are_never_the_branch_condition():
 @pytest.mark.parametrize("domain, utterance, expected", [
     ("hospital", "greet them", ["say(Hello!)"]),
     ("hospital", "welcome the visitor", ["say(Welcome!)"]),
+    ("home", "thank the person", ["say(Thank you!)"]),
+    ("home", "go to the kitchen, thank you", ["moveTo(kitchen)"]),  # politeness, not a command
     ("hospital", "ask them if they need a wheelchair", ["say(Do you need a wheelchair?)"]),
     ("hospital", "ask the visitor whether they would like a brochure", ["say(Would you like a brochure?)"]),
     ("store", "ask the customer where they want to go", ["say(Where do you want to go?)"]),

@@ -43,6 +43,7 @@ from tabula.language.words import (
     SEQUENCE_FILLERS,
     SPEECH_OPENERS,
     SUBORDINATORS,
+    VERBS_BUT_BEFORE_YOU,
 )
 
 __all__ = ["SpeechSpan", "Verb", "Part", "SentenceReader", "SPEECH_TRIM"]
@@ -126,7 +127,10 @@ class SentenceReader:
         if i not in self._verb_cache:
             word = self.word(i)
             blocked = word is None or i in self._entity_at or self.word(i - 1) in BLOCKS_VERB
-            self._verb_cache[i] = None if blocked else self._lex.base_form(word)  # type: ignore[arg-type]
+            if not blocked and word in VERBS_BUT_BEFORE_YOU:
+                self._verb_cache[i] = None if self.word(i + 1) in ("you", "u", "ya") else word
+            else:
+                self._verb_cache[i] = None if blocked else self._lex.base_form(word)  # type: ignore[arg-type]
         return self._verb_cache[i]
 
     def is_negator(self, i: int) -> bool:

@@ -44,6 +44,7 @@ __all__ = [
     "COUNT_NOUNS",
     "MAX_REPEAT",
     "GREETINGS",
+    "VERBS_BUT_BEFORE_YOU",
     "DELIVERY_VERBS",
     "ESCORT_VERBS",
     "NARRATIVE_DELIVERY_VERBS",
@@ -239,8 +240,11 @@ MAX_REPEAT = 10
 """The largest count a command is repeated by ("say hello 3 times"); a larger count is reported, not obeyed."""
 
 GREETINGS = MappingProxyType({"greet": "Hello!", "hail": "Hello!", "salute": "Hello!", "welcome": "Welcome!",
-                              "farewell": "Goodbye!"})
+                              "farewell": "Goodbye!", "thank": "Thank you!"})
 """Speech verbs said without words: the fixed text a robot says for them ("greet them" -> say("Hello!"))."""
+
+VERBS_BUT_BEFORE_YOU = frozenset({"thank"})
+"""Fillers that are verbs unless *you* follows: "thank you" is politeness, "thank the person" a greeting."""
 
 DELIVERY_VERBS = frozenset({"take", "bring", "carry", "move", "deliver", "hand", "give", "pass", "transport", "return",
                             "bring back", "take back"})
