@@ -111,8 +111,13 @@ def _kind(reader: SentenceReader, run: list[int], entity_starts: set[int], movin
     k = run[0] - 1
     while reader.word(k) in DETERMINERS:
         k -= 1
+    if reader.word(k) in _COPULAS:  # "it is dangerous": a remark, not a thing named
+        return ["word"] * len(run)
     last = "place" if reader.word(k) in LOCATIVE_PREPOSITIONS or k in moving else "object"
     return ["word"] * (len(run) - 1) + [last]
+
+
+_COPULAS = frozenset({"is", "are", "was", "were", "be", "been", "being", "'s", "it's", "that's"})
 
 
 def _manner_adverb(reader: SentenceReader, run: list[int], kinds: list[str]) -> bool:
