@@ -367,6 +367,18 @@ def test_home_where_someone_else_goes_is_no_place_of_the_robot(run_cli):
     assert event["detached"] == [] and calls(command) == ["put(groceries, _)"]
 
 
+@pytest.mark.parametrize("domain, utterance, verb", [
+    ("hospital", "stay out of radiology unless I tell you otherwise", "tell"),  # was a trigger say('otherwise')
+    ("home", "if they say so, go to the kitchen", "say"),  # was a trigger say('so')
+    ("home", "say something", "say"),  # the robot said "something"
+])
+def test_words_standing_for_speech_are_no_speech(run_cli, domain, utterance, verb):
+    clauses = parsed(run_cli, domain, utterance)
+    assert all(c.get("trigger") is None for c in clauses)
+    assert not any(call.startswith("say(") for c in clauses for call in calls(c))
+    assert verb in [w["word"] for c in clauses for w in c["unused"] if w["kind"] == "verb"]
+
+
 def test_a_time_inside_quoted_speech_is_said():
     from tabula.language import parse_utterance
     from tabula.model.load import load_domain

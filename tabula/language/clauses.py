@@ -39,6 +39,7 @@ from tabula.language.words import (
     NARRATIVE_CUES,
     NEGATORS,
     PARTICLES,
+    PRO_SPEECH,
     SAY_VERBS,
     SEQUENCE_FILLERS,
     SPEECH_OPENERS,
@@ -387,6 +388,8 @@ class SentenceReader:
         end = count_start(self, s, self._speech_end(s, limit, event))
         if narrative_check and self._narrative(s, end):
             return None
+        if s < end and all(self.word(k) in PRO_SPEECH for k in range(s, end)):
+            return None  # "unless I tell you otherwise", "say something": no words to say or to hear
         text = span_text(self.text, list(self.tokens[s:end])).strip(SPEECH_TRIM)
         return SpeechSpan(s, end, text) if text else None
 

@@ -22,7 +22,8 @@ from tabula.model.hints import UnusedWord
 from tabula.language.clauses import Part, SentenceReader
 from tabula.language.counts import find_schedules, find_times
 from tabula.language.spans import DETERMINERS
-from tabula.language.words import ASPECT_VERBS, CLOSED_WORDS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS
+from tabula.language.words import (ASPECT_VERBS, CLOSED_WORDS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS,
+                                   PRO_SPEECH)
 
 __all__ = ["Suggester", "unused_words", "MAX_SUGGESTIONS"]
 
@@ -111,8 +112,8 @@ def _kind(reader: SentenceReader, run: list[int], entity_starts: set[int], movin
     k = run[0] - 1
     while reader.word(k) in DETERMINERS:
         k -= 1
-    if reader.word(k) in _COPULAS:  # "it is dangerous": a remark, not a thing named
-        return ["word"] * len(run)
+    if reader.word(k) in _COPULAS or all(reader.word(j) in PRO_SPEECH for j in run):  # "it is dangerous": a
+        return ["word"] * len(run)  # remark, not a thing named; "tell you otherwise": no thing either
     last = "place" if reader.word(k) in LOCATIVE_PREPOSITIONS or k in moving else "object"
     return ["word"] * (len(run) - 1) + [last]
 

@@ -45,6 +45,7 @@ __all__ = [
     "MAX_REPEAT",
     "GREETINGS",
     "VERBS_BUT_BEFORE_YOU",
+    "PRO_SPEECH",
     "DELIVERY_VERBS",
     "ESCORT_VERBS",
     "NARRATIVE_DELIVERY_VERBS",
@@ -242,6 +243,10 @@ MAX_REPEAT = 10
 GREETINGS = MappingProxyType({"greet": "Hello!", "hail": "Hello!", "salute": "Hello!", "welcome": "Welcome!",
                               "farewell": "Goodbye!", "thank": "Thank you!"})
 """Speech verbs said without words: the fixed text a robot says for them ("greet them" -> say("Hello!"))."""
+
+PRO_SPEECH = frozenset({"otherwise", "so", "something", "anything", "else", "differently", "it", "that", "this"})
+"""Words that stand for speech without saying it: unquoted speech of these alone is none ("unless I tell you
+otherwise" waits for no word "otherwise"; "say something" says nothing), and an unused one is a word."""
 
 VERBS_BUT_BEFORE_YOU = frozenset({"thank"})
 """Fillers that are verbs unless *you* follows: "thank you" is politeness, "thank the person" a greeting."""
