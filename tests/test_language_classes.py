@@ -379,6 +379,14 @@ def test_words_standing_for_speech_are_no_speech(run_cli, domain, utterance, ver
     assert verb in [w["word"] for c in clauses for w in c["unused"] if w["kind"] == "verb"]
 
 
+def test_a_time_is_shown_from_its_tokens_never_from_dropped_characters():
+    from tabula.language import parse_utterance
+    from tabula.model.load import load_domain
+
+    hints = parse_utterance("go to the kitchen at 5<>\x1b:30 pm", load_domain("home"))
+    assert [w.word for c in hints.clauses for w in c.unused] == ["at 5:30 pm"]
+
+
 def test_a_time_inside_quoted_speech_is_said():
     from tabula.language import parse_utterance
     from tabula.model.load import load_domain

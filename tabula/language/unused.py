@@ -129,6 +129,19 @@ def _manner_adverb(reader: SentenceReader, run: list[int], kinds: list[str]) -> 
             and reader.word(run[0] - 1) not in DETERMINERS)
 
 
+def _as_said(reader: SentenceReader, start: int, stop: int) -> str:
+    """The tokens as typed, a colon kept between its numbers ("at 5:30"); characters the tokenizer dropped
+    stay out (only words and marks reach a warning)."""
+    parts: list[str] = []
+    for k in range(start, stop):
+        text = reader.tokens[k].text
+        if parts and (text == ":" or parts[-1].endswith(":")):
+            parts[-1] += text
+        else:
+            parts.append(text)
+    return " ".join(parts)
+
+
 def _runs(indices: list[int]) -> list[list[int]]:
     """Consecutive indices grouped."""
     runs: list[list[int]] = []
@@ -160,8 +173,7 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
     for i, stop in find_times(reader, part.start, part.end):
         if skip & set(range(i, stop)):
             continue  # inside quoted speech, a schedule, a name, or already reported
-        said = reader.text[reader.tokens[i].start:reader.tokens[stop - 1].end]  # as typed: "at 5:30"
-        found.append((i, UnusedWord(word=" ".join(said.split()), kind="word", reason=_TIME)))
+        found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=_TIME)))
         skip = skip | set(range(i, stop))
     entity_starts = {e.start for e in reader.entities}
     loose = []
