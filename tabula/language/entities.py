@@ -83,7 +83,7 @@ class EntityIndex:
                 self._extend(name, world.categories_of(name))
         self._longest = max((len(k) for k in self._names), default=0)
         start = domain.initial_state().get(domain.location_variable)
-        self._home = self._names.get(self._spell(start)) if isinstance(start, str) else None
+        self._home = self._names.get(tuple(self.key(w) for w in name_words(start))) if isinstance(start, str) else None
         """The robot's start place (the location's initial value), which *home* after a move word names."""
 
     @property
