@@ -272,6 +272,8 @@ def test_or_makes_alternatives_of_one_command(run_cli):
     ("say hello every 5 minutes", "say(hello)", "every 5 minutes"),  # the speech stops before it
     ("visit the kitchen each morning", "moveTo(kitchen)", "each morning"),
     ("go to the garage every hour", "moveTo(garage)", "every hour"),
+    ("check on the person twice a day", "moveTo(person)", "twice a day"),  # was two moves and 'day' an object
+    ("say hello 3 times per week", "say(hello)", "3 times per week"),  # the speech stops before it
 ])
 def test_a_schedule_is_reported_never_dropped(run_cli, synthesize, utterance, command, schedule):
     (clause,) = parsed(run_cli, "home", utterance)

@@ -42,8 +42,8 @@ def _number(word: str | None) -> int | None:
     return int(digits) if digits.isdigit() and len(digits) <= 6 else None
 
 
-def count_at(reader: _Words, i: int) -> Count | None:
-    """The count starting at token ``i``, if one does."""
+def _said_count(reader: _Words, i: int) -> Count | None:
+    """The count said at token ``i``: *once, twice, thrice*, or a number and *time(s)*."""
     word = reader.word(i)
     if word in COUNT_WORDS:
         return Count(COUNT_WORDS[word], i, i + 1)
@@ -53,8 +53,19 @@ def count_at(reader: _Words, i: int) -> Count | None:
     return None
 
 
+def count_at(reader: _Words, i: int) -> Count | None:
+    """The count starting at token ``i``, if one does and it is no schedule ("twice a day" is one)."""
+    count = _said_count(reader, i)
+    return None if count is None or schedule_at(reader, i) is not None else count
+
+
 def schedule_at(reader: _Words, i: int) -> int | None:
-    """The end of a schedule starting at token ``i`` ("every 10 minutes", "every hour", "each morning"), or None."""
+    """The end of a schedule starting at token ``i`` ("every 10 minutes", "every hour", "each morning", "twice a
+    day", "3 times per week"), or None."""
+    count = _said_count(reader, i)
+    if count is not None:
+        per = reader.word(count.end) in ("a", "an", "per", "each", "every")
+        return count.end + 2 if per and reader.word(count.end + 1) in SCHEDULE_UNITS else None
     if reader.word(i) not in ("every", "each"):
         return None
     j = i + 1
@@ -147,7 +158,7 @@ def _trailing(reader: _Words, start: int, end: int) -> int:
     """Where one manner word, schedule or count ending the tokens ``start`` to ``end`` begins, else ``end``."""
     if end - 1 > start and reader.word(end - 1) in MANNER_WORDS:
         return end - 1
-    for length in (3, 2):  # "every 10 minutes", "every hour"
+    for length in (4, 3, 2):  # "3 times a day", "every 10 minutes", "every hour"
         i = end - length
         if i > start and schedule_at(reader, i) == end:
             return i
