@@ -292,6 +292,7 @@ def test_a_schedule_is_reported_never_dropped(run_cli, synthesize, utterance, co
     ("go to the kitchen promptly", "moveTo(kitchen)", "promptly", "says how"),  # any lone -ly word (was an object)
     ("say hello politely", "say(hello)", "politely", "says how"),  # the speech stops before it
     ("say hello politely twice", "say(hello)", "politely", "says how"),
+    ("bring quickly the groceries to the kitchen", "put(groceries, kitchen)", "quickly", "says how"),  # was kitchen
 ])
 def test_a_manner_or_a_hedge_is_reported_never_dropped(run_cli, synthesize, utterance, command, word, reason):
     """Never silent: the program cannot honour how a thing is done, or that it may not be wanted; each such

@@ -34,13 +34,15 @@ from tabula.language.spans import DETERMINERS, SpanEntity, lead_index, span_role
 from tabula.language.tokens import span_text
 from tabula.language.words import (
     ASPECT_VERBS, AVOID_PHRASES, CHECK_VERBS, CLOSED_WORDS, DELIVERY_VERBS, DESTINATION_PREPOSITIONS, EDGE_WORDS,
-    ESCORT_VERBS, GREETINGS, LOCATIVE_PREPOSITIONS, MAX_REPEAT, NARRATIVE_DELIVERY_VERBS, NEGATION_CANCELLERS,
-    NEGATION_GAP, PATROL_ADVERBS, PATROL_PHRASES, PATROL_VERBS, PRONOUN_AGREEMENT, SAY_VERBS,
+    ESCORT_VERBS, GREETINGS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS, MAX_REPEAT, NARRATIVE_DELIVERY_VERBS,
+    NEGATION_CANCELLERS, NEGATION_GAP, PATROL_ADVERBS, PATROL_PHRASES, PATROL_VERBS, PRONOUN_AGREEMENT, SAY_VERBS,
 )
 
 __all__ = ["Reading", "VerbContext", "VerbReader"]
 
 _GIVE_VERBS = frozenset({"give", "hand", "pass", "bring"})
+_BEFORE_THE_OBJECT = MANNER_WORDS | HEDGES | {"please", "kindly", "just", "also", "now", "immediately", "really"}
+"""Words that may stand between a verb and its direct object ("bring quickly the groceries to the kitchen")."""
 _OBJECT_PREPOSITIONS = DESTINATION_PREPOSITIONS | {"in", "on"}
 
 
@@ -211,7 +213,7 @@ class VerbReader:
         out: list[EntityMatch] = []
         last = ctx.last_verb_token
         for e in args:
-            if lead_index(ctx.reader, e.start, ctx.verb.index) != last:
+            if lead_index(ctx.reader, e.start, ctx.verb.index, _BEFORE_THE_OBJECT if not out else frozenset()) != last:
                 break
             out.append(e)
             last = e.end - 1
