@@ -23,6 +23,7 @@ from tabula.language.counts import count_start
 from tabula.language.entities import EntityMatch
 from tabula.language.lexicon import Lexicon
 from tabula.language.questions import QUESTION_WORDS
+from tabula.language.spans import DETERMINERS
 from tabula.language.tokens import Token, span_text
 from tabula.language.words import (
     ADDRESS_VERBS,
@@ -53,8 +54,6 @@ SPEECH_TRIM = " \t\n.,!?;:\"'“”‘’"
 """Characters trimmed from both ends of speech."""
 
 _ASK_CLAUSE = frozenset({"if", "whether"})
-
-_DETERMINERS = ("the", "a", "an", "this", "that")
 
 
 @dataclass(frozen=True)
@@ -218,9 +217,9 @@ class SentenceReader:
         person = self._entity_at.get(i - 1)
         if person is None or person.end != i or "person" not in person.categories:
             # "ask the nurse if ...": someone the world need not know, spoken to
-            return any(self.word(i - 1 - size) in _DETERMINERS and self.verb_at(i - 2 - size) == "ask"
+            return any(self.word(i - 1 - size) in DETERMINERS and self.verb_at(i - 2 - size) == "ask"
                        and self._unnamed(i - size, i) for size in (0, 1))
-        j = person.start - 1 - (self.word(person.start - 1) in _DETERMINERS)
+        j = person.start - 1 - (self.word(person.start - 1) in DETERMINERS)
         return self.verb_at(j) == "ask"
 
     def _unnamed(self, start: int, end: int) -> bool:
@@ -397,7 +396,7 @@ class SentenceReader:
         """The index after the person spoken to at ``s`` ("them", "the person"), or None."""
         if self.word(s) in ADDRESSEES:
             return s + 1
-        at = s + 1 if self.word(s) in _DETERMINERS else s
+        at = s + 1 if self.word(s) in DETERMINERS else s
         entity = self._entity_at.get(at)
         if entity is not None and entity.start == at and "person" in entity.categories:
             return entity.end

@@ -39,6 +39,8 @@ _MANNER = "says how, which is not supported: the program says what the robot doe
 _HEDGE = "makes it uncertain, which is not supported: the program does it anyway (say 'if ...' for a condition)"
 _TIME = ("is a time, which is not supported: the program runs when it is started, or on its event "
          "(say 'when ...' for an event)")
+_COPULAS = frozenset({"is", "are", "was", "were", "be", "been", "being", "'s", "it's", "that's"})
+"""Words after which an unknown word is a remark ("it is dangerous"), not a thing named."""
 _SAID_OF = {**{w: _MANNER for w in MANNER_WORDS}, **{w: _HEDGE for w in HEDGES}}
 """Why a manner word or a hedge is reported (each a word of its own, never a name's suggestion)."""
 
@@ -116,9 +118,6 @@ def _kind(reader: SentenceReader, run: list[int], entity_starts: set[int], movin
         return ["word"] * len(run)  # remark, not a thing named; "tell you otherwise": no thing either
     last = "place" if reader.word(k) in LOCATIVE_PREPOSITIONS or k in moving else "object"
     return ["word"] * (len(run) - 1) + [last]
-
-
-_COPULAS = frozenset({"is", "are", "was", "were", "be", "been", "being", "'s", "it's", "that's"})
 
 
 def _manner_adverb(reader: SentenceReader, run: list[int], kinds: list[str]) -> bool:
