@@ -296,6 +296,9 @@ def test_event_plan_of_each_opener():
     assert plan_events(hints("when"), main=False).scope == "state"
     assert plan_events(hints("Whenever"), main=False).scope == "main"
     assert plan_events(hints("whenever"), main=True).rearm and plan_events(hints("whenever"), main=True).scope == "state"
+    for opener in ("every time", "Each  time"):  # the language front end's other re-arming openers
+        assert plan_events(hints(opener), main=False).scope == "main" and plan_events(hints(opener), main=True).rearm
+    assert not plan_events(hints("once"), main=True).rearm
     until = plan_events(hints("until"), main=True)
     assert until.trigger is None and until.until == (STOP,) and until.notes == ()
     unless = plan_events(hints("unless"), main=False)

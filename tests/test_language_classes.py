@@ -338,6 +338,9 @@ def test_excluding_the_only_item_is_a_contradiction_with_a_reason(run_cli, synth
     ("go to the kitchen in 10 minutes", "in 10 minutes"),  # was silent
     ("in a few minutes go to the kitchen", "in a few minutes"),
     ("go to the kitchen later", "later"),  # was silent: a grammar word
+    ("go to the kitchen before noon", "before noon"),  # was an unknown object
+    ("go to the kitchen after 5 pm", "after 5 pm"),
+    ("go to the kitchen until midnight", "until midnight"),
 ])
 def test_a_time_is_reported_never_dropped(run_cli, synthesize, utterance, time):
     """Never silent: a program runs when it is started or on its event, so a time said for a command is a
@@ -348,6 +351,50 @@ def test_a_time_is_reported_never_dropped(run_cli, synthesize, utterance, time):
     result = synthesize("home", utterance, ["home base", "kitchen"])
     assert result.code == 0 and any(f"'{time}' is a time" in line or f'"{time}" is a time' in line
                                     for line in result.err), result.err
+
+
+EVERY = ("stands for all of them, which is not supported: one is left open (synthesis picks it along the sketch; "
+         "name each one, or sketch each one)")
+
+
+@pytest.mark.parametrize("utterance, said", [("Go to every room", "every room"), ("Visit all the rooms", "all the rooms"),
+                                             ("Check each of the rooms", "each of the rooms"), ("Go everywhere", "everywhere")])
+def test_all_of_a_category_is_reported_never_one_silently(run_cli, synthesize, utterance, said):
+    """Was silent: the category noun stood for one hole, so 'every' was lost and one room was visited."""
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == ["moveTo(_)"]
+    assert clause["unused"] == [{"word": said, "kind": "word", "suggestions": [], "reason": EVERY}]
+    result = synthesize("home", utterance, ["home base", "kitchen"])
+    assert result.code == 0 and f"tabula synthesize: warning: recording 0: '{said}' {EVERY}" in result.err
+
+
+def test_all_of_the_named_items_is_no_report(run_cli):
+    (clause,) = parsed(run_cli, "home", "Put all the toys in the chest")
+    assert calls(clause) == ["put(toy, chest)"] and clause["unused"] == []
+
+
+@pytest.mark.parametrize("utterance", ["Every time the person arrives, go to the kitchen",
+                                       "Go to the kitchen every time the person arrives",
+                                       "Each time the person arrives, go to the kitchen"])
+def test_every_time_opens_an_event(run_cli, utterance):
+    clauses = parsed(run_cli, "home", utterance)
+    event = next(c for c in clauses if c["kind"] == "event")
+    assert event["opener"] in ("every time", "each time") and event["trigger"] is not None
+    assert [calls(c) for c in clauses if c["kind"] == "command"] == [["moveTo(kitchen)"]]
+    assert all(c["unused"] == [] for c in clauses)
+
+
+def test_every_time_with_no_event_is_a_schedule_and_never_speech(run_cli):
+    (clause,) = parsed(run_cli, "home", "Say hello every time")
+    assert calls(clause) == ["say(hello)"]
+    assert [w["word"] for w in clause["unused"]] == ["every time"]
+    assert clause["unused"][0]["reason"].startswith("is a schedule")
+
+
+def test_before_and_after_a_place_stay_an_order(run_cli):
+    (clause,) = parsed(run_cli, "home", "go to the garage before the kitchen")
+    assert calls(clause) == ["moveTo(garage)"] and clause["unused"] == []
+    assert [c["kind"] for c in clause["constraints"]] == ["order"]
 
 
 def test_a_noun_ending_in_ly_is_still_an_unknown_object(run_cli):
@@ -502,6 +549,82 @@ def test_an_unknown_object_is_never_replaced_by_another(run_cli):
     assert clause["commands"] == []
     assert clause["unused"] == [{"word": "stapler", "kind": "object", "suggestions": [],
                                  "reason": "is no object of the world or the catalog: 'pick up' was not done"}]
+
+
+SPEAKER_PLACE = ("is the speaker, whom the robot cannot locate: the place is left open "
+                 "(synthesis fills it from the world along the sketch)")
+
+
+@pytest.mark.parametrize("utterance, expected", [
+    ("Bring me the groceries", ["put(groceries, _)"]),
+    ("Bring the groceries to me", ["put(groceries, _)"]),
+    ("Bring us the toy", ["put(toy, _)"]),
+    ("Come to me", ["moveTo(_)"]),
+])
+def test_the_speaker_as_a_place_is_reported_and_the_place_left_open(run_cli, utterance, expected):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected
+    speaker = [w for w in clause["unused"] if w["word"] in ("me", "us")]
+    assert speaker == [{"word": speaker[0]["word"], "kind": "place", "suggestions": [], "reason": SPEAKER_PLACE}]
+
+
+@pytest.mark.parametrize("utterance, verb", [("Take me home", "take home"), ("Bring me to the kitchen", "bring"),
+                                             ("Take us to the garage", "take")])
+def test_the_speaker_as_what_is_taken_drops_the_command(run_cli, utterance, verb):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert clause["commands"] == []
+    assert {"word": utterance.split()[1], "kind": "object", "suggestions": [],
+            "reason": f"is the speaker, whom the robot cannot locate: {verb!r} was not done"} in clause["unused"]
+
+
+def test_the_person_given_something_is_no_place_left_open(run_cli):
+    (clause,) = parsed(run_cli, "home", "Give the person the groceries")
+    assert calls(clause) == ["put(groceries, person)"] and clause["unused"] == []
+    (clause,) = parsed(run_cli, "home", "Follow me to the kitchen")  # a place said: 'me' is no place left open
+    assert calls(clause) == ["moveTo(kitchen)"] and [w["word"] for w in clause["unused"]] == ["follow"]
+
+
+@pytest.mark.parametrize("utterance", ["Bring me a glass of water", "Bring the person a glass of water"])
+def test_an_unknown_object_after_the_recipient_drops_the_command(run_cli, synthesize, utterance):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert clause["commands"] == []
+    assert [(w["word"], w.get("reason", "")) for w in clause["unused"]] == [
+        ("glass", "is no object of the world or the catalog: 'bring' was not done"), ("water", "")]
+    result = synthesize("home", utterance, ["home base", "garage", "kitchen"])
+    assert result.code == 0 and not any("put(" in line or "grab(" in line for line in result.out), result.out
+    assert ("tabula synthesize: warning: recording 0: 'glass' is no object of the world or the catalog: "
+            "'bring' was not done; 'water' is no object of the world or the catalog") in result.err
+
+
+def test_a_person_named_by_a_pronoun_is_not_grabbed(run_cli):
+    (clause,) = parsed(run_cli, "hospital", "Tell the visitor the directions to the elevator and offer to take them there")
+    assert calls(clause) == ["tell(visitor, directions to the elevator)"]
+    assert {"word": "visitor", "kind": "object", "suggestions": [],
+            "reason": "is not grabbable: 'take' was not done"} in clause["unused"]
+    (clause,) = parsed(run_cli, "home", "Greet the person and pick them up")
+    assert not any(c.startswith("grab") for c in calls(clause))
+    (clause,) = parsed(run_cli, "home", "Find the groceries and take them to the kitchen")
+    assert "put(groceries, kitchen)" in calls(clause)
+
+
+def test_a_verb_read_through_a_broader_sense_says_so(run_cli, synthesize):
+    (clause,) = parsed(run_cli, "office", "Don't disturb the people in the conference room")
+    assert [c["property"] for c in clause["constraints"]] == ["always !at(conference room)"]
+    assert clause["unused"] == [{"word": "disturb", "kind": "verb", "suggestions": [], "reason":
+                                 "names no action itself: it is read as moveTo, through a broader sense of it (WordNet)"}]
+    (clause,) = parsed(run_cli, "home", "Stroll to the kitchen")  # a lemma of the domain: no guess, no report
+    assert calls(clause) == ["moveTo(kitchen)"] and clause["unused"] == []
+    result = synthesize("office", "Don't disturb the people in the conference room", ["home base", "mail room"])
+    assert result.code == 0
+    assert "'disturb' names no action itself: it is read as moveTo, through a broader sense of it (WordNet)" in \
+        "\n".join(result.err)
+
+
+def test_a_broader_sense_is_no_guess_without_wordnet():
+    from tabula.language.lexicon import Lexicon
+    domain = load_domain("office")
+    assert not Lexicon(domain, None).broadened("disturb")
+    assert Lexicon(domain, None).actions("disturb") == ()
 
 
 def test_a_typo_gets_a_suggestion(run_cli):

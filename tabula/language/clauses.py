@@ -1,6 +1,6 @@
 """One sentence -> command and event clauses, each with its verbs, particles and speech.
 
-* An event clause opens with *when, whenever, if, once, as soon as, after, before, until, unless*
+* An event clause opens with *when, whenever, every time, each time, if, once, as soon as, after, before, until, unless*
   (followed, before any comma, by a verb) and runs over its subject and verb to a comma, *then*,
   *please*, another opener, or the first command verb in its base form ("when I arrive | bring in
   the groceries"). When its verb is a speech verb ("if they say yes") it ends where the speech ends.

@@ -61,13 +61,15 @@ def count_at(reader: _Words, i: int) -> Count | None:
 
 def schedule_at(reader: _Words, i: int) -> int | None:
     """The end of a schedule starting at token ``i`` ("every 10 minutes", "every hour", "each morning", "twice a
-    day", "3 times per week"), or None."""
+    day", "3 times per week", "every time" with no event after it), or None."""
     count = _said_count(reader, i)
     if count is not None:
         per = reader.word(count.end) in ("a", "an", "per", "each", "every")
         return count.end + 2 if per and reader.word(count.end + 1) in SCHEDULE_UNITS else None
     if reader.word(i) not in ("every", "each"):
         return None
+    if reader.word(i + 1) == "time" and reader.word(i + 2) is None:  # "say hello every time": no event follows
+        return i + 2
     j = i + 1
     if _number(reader.word(j)) is not None or reader.word(j) in ("other", "few"):
         j += 1
@@ -83,6 +85,8 @@ DAY_PARTS = frozenset({"morning", "afternoon", "evening", "night"})
 CLOCK_WORDS = frozenset({"noon", "midnight", "dawn", "dusk", "sunrise", "sunset", "bedtime", "lunchtime", "dinnertime"})
 MERIDIEM = frozenset({"am", "pm", "o'clock", "oclock"})
 DELAY_UNITS = frozenset({"second", "seconds", "minute", "minutes", "hour", "hours", "day", "days", "week", "weeks"})
+CLOCK_PREPOSITIONS = frozenset({"at", "around", "by", "before", "after", "until", "till", "past"})
+"""Words before a clock time or a time of day that keep it a time: "at noon", "before 5 pm", "until midnight"."""
 _CLOCK_TOKEN = re.compile(r"\d{1,2}(?:am|pm)")
 
 
@@ -108,7 +112,7 @@ def time_at(reader: _Words, i: int) -> int | None:
         return i + 1
     if (word == "this" and nxt in DAY_PARTS) or (word == "on" and nxt in DAY_NAMES) or (word == "at" and nxt == "night"):
         return i + 2
-    if word in ("at", "around", "by") and nxt in CLOCK_WORDS:
+    if word in CLOCK_PREPOSITIONS and nxt in CLOCK_WORDS:
         return i + 2
     if word == "in" and nxt == "the" and reader.word(i + 2) in DAY_PARTS:
         return i + 3
@@ -116,7 +120,7 @@ def time_at(reader: _Words, i: int) -> int | None:
         j = i + 1 + (nxt == "a" and reader.word(i + 2) == "few")
         if reader.word(j) in ("a", "an", "few") or _number(reader.word(j)) is not None:
             return j + 2 if reader.word(j + 1) in DELAY_UNITS else None
-    return _clock_end(reader, i + 1 if word in ("at", "around", "by") else i)
+    return _clock_end(reader, i + 1 if word in CLOCK_PREPOSITIONS else i)
 
 
 def find_times(reader: _Words, start: int, end: int) -> list[tuple[int, int]]:

@@ -67,6 +67,8 @@ class Lexicon:
         self._by_synset: dict[int, tuple[str, ...]] | None = None
         self._by_lemma = _lemma_index(domain)
         self._cache: dict[tuple, tuple[str, ...]] = {}
+        self._broad: set[tuple] = set()
+        """Keys of :attr:`_cache` matched only through a hypernym (level 1)."""
 
     # ------------------------------------------------------------ WordNet access
 
@@ -117,11 +119,20 @@ class Lexicon:
         """Names of the actions of ``kind`` the verb (with its particle) names, in domain order."""
         key = (verb, particle, kind)
         if key not in self._cache:
-            self._cache[key] = self._match(verb, particle, kind)
+            found, level = self._match(verb, particle, kind)
+            self._cache[key] = found
+            if level == 1:
+                self._broad.add(key)
         return self._cache[key]
 
-    def _match(self, verb: str, particle: str | None, kind: Kind) -> tuple[str, ...]:
-        """The actions of the first level that matches any (phrase before bare verb)."""
+    def broadened(self, verb: str, particle: str | None = None, kind: Kind = "command") -> bool:
+        """True when the verb names its actions only through a broader sense (a WordNet hypernym, level 1): a
+        guess at what was meant, which the parser reports ("disturb" -> a move)."""
+        self.actions(verb, particle, kind)
+        return (verb, particle, kind) in self._broad
+
+    def _match(self, verb: str, particle: str | None, kind: Kind) -> tuple[tuple[str, ...], int | None]:
+        """The actions of the first level that matches any (phrase before bare verb), and that level."""
         phrase = f"{verb} {particle}" if particle else None
         attempts: list[tuple[str, int]] = []
         if phrase:
@@ -133,8 +144,8 @@ class Lexicon:
         for lemma, level in attempts:
             found = self._level(lemma, level, kind)
             if found:
-                return found
-        return ()
+                return found, level
+        return (), None
 
     def _level(self, lemma: str, level: int, kind: Kind) -> tuple[str, ...]:
         """The actions of ``kind`` matching ``lemma`` at one level (0: lemma or sense, 1: hypernym)."""

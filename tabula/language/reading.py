@@ -33,9 +33,10 @@ from tabula.language.roles import RoleReading, Roles, speech_actions
 from tabula.language.spans import DETERMINERS, SpanEntity, lead_index, span_roles
 from tabula.language.tokens import span_text
 from tabula.language.words import (
-    ASPECT_VERBS, AVOID_PHRASES, CHECK_VERBS, CLOSED_WORDS, DELIVERY_VERBS, DESTINATION_PREPOSITIONS, EDGE_WORDS,
+    ADDRESSEES, ASPECT_VERBS, AVOID_PHRASES, CHECK_VERBS, CLOSED_WORDS, DELIVERY_VERBS, DESTINATION_PREPOSITIONS, EDGE_WORDS,
     ESCORT_VERBS, GREETINGS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS, MAX_REPEAT, NARRATIVE_DELIVERY_VERBS,
     NEGATION_CANCELLERS, NEGATION_GAP, PATROL_ADVERBS, PATROL_PHRASES, PATROL_VERBS, PRONOUN_AGREEMENT, SAY_VERBS,
+    SPEAKER,
 )
 
 __all__ = ["Reading", "VerbContext", "VerbReader"]
@@ -130,7 +131,10 @@ class VerbReader:
             reading = self._known_objects(ctx, self._counted(ctx, reading))
             if negator is not None:
                 reading = self._negate(ctx, reading, negator)
+            else:
+                reading = self._speaker(ctx, reading)
         relations = tuple((s.role, s.entity) for s in roles if s.role in ("before", "after", "until"))
+        reading = self._broadened(ctx, reading)
         return replace(reading, relations=relations, negated=negator is not None,
                        text=reading.text or ctx.text_from(ctx.verb.index if negator is None else negator))
 
@@ -202,6 +206,18 @@ class VerbReader:
                        text=text)
 
     # ------------------------------------------------------------ roles
+
+    def _broadened(self, ctx: VerbContext, reading: Reading) -> Reading:
+        """A verb that names its actions only through a broader sense (a WordNet hypernym) is a guess at what was
+        meant: reported with what it was read as ("don't disturb the people in the room": avoiding the room)."""
+        v = ctx.verb
+        if not (reading.commands or reading.constraints) or not self.lexicon.broadened(v.base or "", v.particle):
+            return reading
+        said = " ".join(w for w in (ctx.reader.word(v.index), v.particle) if w)
+        actions = ", ".join(self.command_actions(v))
+        report = UnusedWord(word=said, kind="verb", reason=f"names no action itself: it is read as {actions}, "
+                                                           "through a broader sense of it (WordNet)")
+        return replace(reading, unused=reading.unused + ((v.index, report),))
 
     def _tell(self, entities: list[EntityMatch]) -> tuple[tuple[ActionCall, ...], tuple[EntityMatch, ...]]:
         """The filled alternatives of *tell* for ``entities`` (narrative delivery)."""
@@ -439,11 +455,51 @@ class VerbReader:
             return replace(reading, tokens=tokens, unused=reading.unused + ((count.start, report),))
         return replace(reading, commands=reading.commands * count.times, tokens=tokens)
 
+    def _speaker(self, ctx: VerbContext, reading: Reading) -> Reading:
+        """*me / us* right after the verb or after *to, into, toward(s)*, where a command left a hole: the speaker,
+        whom the robot cannot locate. As the place ("bring me the groceries", "come to me") it is reported and the
+        place left open; as what the command takes ("take me to the kitchen", "take me home": its first argument left a
+        hole) the command is not done."""
+        if not any(isinstance(a, Hole) for h in reading.commands for c in h.alternatives for a in c.args):
+            return reading
+        reader, first = ctx.reader, ctx.last_verb_token + 1
+        at = [k for k in range(first, ctx.verb.end)
+              if reader.word(k) in SPEAKER and (k == first or reader.word(k - 1) in DESTINATION_PREPOSITIONS)]
+        if not at:
+            return reading
+        if at[0] == first and any(c.action != self.move and c.args and isinstance(c.args[0], Hole)
+                                  for h in reading.commands for c in h.alternatives):
+            said = " ".join(w for w in (reader.word(ctx.verb.index), ctx.verb.particle) if w)
+            report = UnusedWord(word=reader.word(first) or "", kind="object",
+                                reason=f"is the speaker, whom the robot cannot locate: {said!r} was not done")
+            return replace(reading, commands=(), used=frozenset(), moves=(), unused=reading.unused + ((first, report),))
+        found = tuple((k, UnusedWord(word=reader.word(k) or "", kind="place",
+                                     reason="is the speaker, whom the robot cannot locate: the place is left open "
+                                            "(synthesis fills it from the world along the sketch)")) for k in at)
+        return replace(reading, unused=reading.unused + found)
+
+    def _after_recipient(self, ctx: VerbContext, k: int) -> int:
+        """Where the direct object starts after a giving verb's recipient ("bring me a glass", "give the nurse a
+        towel"): past a pronoun or a person, when something follows it; else ``k``."""
+        reader = ctx.reader
+        if ctx.verb.base not in _GIVE_VERBS:
+            return k
+        if reader.word(k) in ADDRESSEES:
+            return k + 1 if reader.word(k + 1) is not None and k + 1 < ctx.verb.end else k
+        j = k
+        while reader.word(j) in DETERMINERS:
+            j += 1
+        person = next((e for e in ctx.entities if e.start == j and "person" in e.categories), None)
+        if person is not None and person.end < ctx.verb.end and reader.word(person.end) not in _OBJECT_PREPOSITIONS:
+            return person.end
+        return k
+
     def _unknown_objects(self, ctx: VerbContext) -> list[tuple[int, str]]:
-        """(head token, kind) of noun phrases of unknown words where an argument would stand."""
+        """(head token, kind) of noun phrases of unknown words where an argument would stand (after a giving
+        verb's recipient, :meth:`_after_recipient`)."""
         reader, entity_starts = ctx.reader, {e.start for e in ctx.entities}
         spoken = ctx.verb.speech
-        starts = [ctx.last_verb_token + 1] + [k + 1 for k in range(ctx.verb.index + 1, ctx.verb.end)
+        starts = [self._after_recipient(ctx, ctx.last_verb_token + 1)] + [k + 1 for k in range(ctx.verb.index + 1, ctx.verb.end)
                                              if reader.word(k) in _OBJECT_PREPOSITIONS]
         found = []
         for s in starts:
@@ -469,7 +525,9 @@ class VerbReader:
         """The direct object, when it is a physical entity no alternative could take (its first parameter
         left a hole of a physical category): "pick up the kitchen"."""
         direct = next((e for e in ctx.entities if lead_index(ctx.reader, e.start, ctx.verb.index) == ctx.last_verb_token), None)
-        if direct is None or direct in reading.used or "person" in direct.categories:
+        if direct is None:
+            return self._person_pronoun(ctx, reading)
+        if direct in reading.used or "person" in direct.categories:
             return None
         if any(self.domain.is_abstract(c) for c in direct.categories):
             return None
@@ -478,6 +536,25 @@ class VerbReader:
                 first = call.args[0] if call.args else None
                 if call.action != self.move and isinstance(first, Hole) and not self.domain.is_abstract(first.category):
                     return direct, first.category
+        return None
+
+    def _person_pronoun(self, ctx: VerbContext, reading: Reading) -> tuple[EntityMatch, str] | None:
+        """A pronoun right after the verb whose one antecedent is a person, where a command left its first argument
+        a hole of a physical category ("offer to take them there", them = the visitor): the hole would be filled
+        with some object the person never was."""
+        k = ctx.last_verb_token + 1
+        if ctx.reader.word(k) not in PRONOUN_AGREEMENT:
+            return None
+        for hint in reading.commands:
+            for call in hint.alternatives:
+                first = call.args[0] if call.args else None
+                if call.action == self.move or not isinstance(first, Hole) or self.domain.is_abstract(first.category):
+                    continue
+                if first.category == "person" or ctx.pronouns.resolve(first.category, at=k) is not None:
+                    return None
+                person = ctx.pronouns.resolve("person", at=k)
+                if person is not None:
+                    return person, first.category
         return None
 
     def _known_objects(self, ctx: VerbContext, reading: Reading) -> Reading:

@@ -39,6 +39,12 @@ _MANNER = "says how, which is not supported: the program says what the robot doe
 _HEDGE = "makes it uncertain, which is not supported: the program does it anyway (say 'if ...' for a condition)"
 _TIME = ("is a time, which is not supported: the program runs when it is started, or on its event "
          "(say 'when ...' for an event)")
+_EVERY = ("stands for all of them, which is not supported: one is left open (synthesis picks it along the sketch; "
+          "name each one, or sketch each one)")
+_ALL = frozenset({"every", "each", "all"})
+_QUANTIFIED = frozenset({"room", "rooms", "place", "places", "area", "areas", "spot", "spots", "thing", "things",
+                         "item", "items", "object", "objects"})
+"""Category nouns a quantifier before them makes "all of them" ("every room", "all the things")."""
 _COPULAS = frozenset({"is", "are", "was", "were", "be", "been", "being", "'s", "it's", "that's"})
 """Words after which an unknown word is a remark ("it is dangerous"), not a thing named."""
 _SAID_OF = {**{w: _MANNER for w in MANNER_WORDS}, **{w: _HEDGE for w in HEDGES}}
@@ -174,6 +180,10 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
             continue  # inside quoted speech, a schedule, a name, or already reported
         found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=_TIME)))
         skip = skip | set(range(i, stop))
+    for i, stop in _quantified(reader, part.start, part.end):
+        if not skip & set(range(i, stop)):
+            found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=_EVERY)))
+            skip = skip | set(range(i, stop))
     entity_starts = {e.start for e in reader.entities}
     loose = []
     for k in range(part.start, part.end):
@@ -197,6 +207,23 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
             word = reader.word(k) or ""
             found.append((k, UnusedWord(word=word, kind=kind, suggestions=suggest.names_for(word))))  # type: ignore[arg-type]
     return tuple(_with_suggestions(w, suggest) for _, w in sorted(found, key=lambda f: f[0]))
+
+
+def _quantified(reader: SentenceReader, start: int, end: int) -> list[tuple[int, int]]:
+    """Token ranges of "all of" a category ("every room", "all the rooms", "each of the places", "everywhere"):
+    the category noun stands for one hole, so the quantifier would be lost."""
+    found = []
+    for k in range(start, end):
+        word = reader.word(k)
+        if word == "everywhere":
+            found.append((k, k + 1))
+        elif word in _ALL:
+            j = k + 1
+            while j < end and reader.word(j) in ("the", "of"):
+                j += 1
+            if j < end and reader.word(j) in _QUANTIFIED:
+                found.append((k, j + 1))
+    return found
 
 
 def _with_suggestions(word: UnusedWord, suggest: Suggester) -> UnusedWord:

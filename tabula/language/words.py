@@ -58,7 +58,7 @@ __all__ = [
 SUBORDINATORS = frozenset({"when", "whenever", "if", "once", "after", "before", "until", "unless"})
 """One-word openers of an event/condition clause."""
 
-MULTIWORD_SUBORDINATORS = (("as", "soon", "as"), ("as", "long", "as"))
+MULTIWORD_SUBORDINATORS = (("as", "soon", "as"), ("as", "long", "as"), ("every", "time"), ("each", "time"))
 """Openers of several words, matched before the one-word ones."""
 
 SEQUENCE_FILLERS = frozenset({("after", "that"), ("after", "this"), ("before", "that"), ("after", "which")})
@@ -96,6 +96,9 @@ PRONOUNS = frozenset(
     }
 )
 """Pronouns (and pro-forms): an argument named by one of them is left as a hole."""
+
+SPEAKER = frozenset({"me", "us"})
+"""The person speaking, as an argument ("bring me the groceries", "come to me"): someone the robot cannot locate."""
 
 ADDRESSEES = frozenset({"me", "you", "him", "her", "us", "them", "someone", "somebody", "everyone", "everybody", "people"})
 """Pronouns that can be the person spoken to ("tell them ...", "ask her ...")."""

@@ -5,7 +5,7 @@ The word opening an event clause (``Clause.opener``) decides:
 
 * ``when``, ``if``, ``once``, ``as soon as``, ``after`` (or no opener): the recording starts when the event
   happens, heard at the state it hangs from;
-* ``whenever``: the same, and the event is heard again and again: a branch listens at every state of the
+* ``whenever`` (or ``every time``, ``each time``): the same, and the event is heard again and again: a branch listens at every state of the
   main program; the main recording waits for it again each time it is done;
 * ``until``: the event ends the recording's behaviour: at each of its visits, the event leads to a stop;
 * ``unless``: read as ``until`` — the robot does what the recording says and stops when the event happens
@@ -21,7 +21,7 @@ from tabula.model import ActionCall, Hints
 from tabula.model.program import Scope
 from tabula.program.render import describe_event
 
-__all__ = ["EventPlan", "plan_events", "starting_hints", "ENDING", "describe_opener"]
+__all__ = ["EventPlan", "plan_events", "starting_hints", "ENDING", "REARMING", "describe_opener"]
 
 ENDING = frozenset({"until", "unless"})
 """Openers whose event ends the behaviour instead of starting it."""
@@ -38,6 +38,10 @@ class EventPlan:
     rearm: bool = False
     until: tuple[ActionCall, ...] = ()
     notes: tuple[str, ...] = ()
+
+
+REARMING = frozenset({"whenever", "every time", "each time"})
+"""Openers whose event is heard again and again."""
 
 
 def describe_opener(opener: str | None) -> str | None:
@@ -66,7 +70,7 @@ def plan_events(hints: Hints, main: bool) -> EventPlan:
         if trigger is not None:
             continue
         trigger = clause.trigger
-        whenever = opener == "whenever"
+        whenever = opener in REARMING
         if opener == "before":
             notes.append(f"{clause.text!r}: the robot cannot act before an event; it acts on "
                          f"{describe_event(clause.trigger)} instead")
