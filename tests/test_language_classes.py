@@ -614,6 +614,8 @@ def test_a_verb_read_through_a_broader_sense_says_so(run_cli, synthesize):
                                  "names no action itself: it is read as moveTo, through a broader sense of it (WordNet)"}]
     (clause,) = parsed(run_cli, "home", "Stroll to the kitchen")  # a lemma of the domain: no guess, no report
     assert calls(clause) == ["moveTo(kitchen)"] and clause["unused"] == []
+    (clause,) = parsed(run_cli, "home", "Return the toy to the chest")  # a delivery verb: the move is not used
+    assert calls(clause) == ["put(toy, chest)"] and clause["unused"] == []
     result = synthesize("office", "Don't disturb the people in the conference room", ["home base", "mail room"])
     assert result.code == 0
     assert "'disturb' names no action itself: it is read as moveTo, through a broader sense of it (WordNet)" in \
@@ -726,3 +728,74 @@ def test_a_session_reads_the_previous_recording_for_pronouns(tmp_path):
     assert "put(groceries, chest)" in str(session.outcomes[1].result.trace)
     session.remove_recording(0)  # now nothing before it names what "them" is: a hole again
     assert session.outcomes[0].hints.commands[0].alternatives[0].args[0] == Hole(category="grabbable")
+
+
+# ---------------------------------------------------------------- self-corrections
+
+
+@pytest.mark.parametrize("utterance, taken_back, marker", [
+    ("Go to the bedroom, no wait, go to the kitchen", "Go to the bedroom", "no wait"),
+    ("Go to the bedroom no wait go to the kitchen", "Go to the bedroom", "no wait"),  # a transcript: no commas
+    ("Go to the bedroom, actually, go to the kitchen", "Go to the bedroom", "actually"),
+    ("Go to the bedroom, I mean, go to the kitchen", "Go to the bedroom", "I mean"),
+])
+def test_a_corrected_command_is_taken_back_and_reported(run_cli, synthesize, utterance, taken_back, marker):
+    """Was: both moves, and 'wait' an unknown object. The robot must not go where the speaker took back."""
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == ["moveTo(kitchen)"] and clause["detached"] == []
+    assert clause["unused"] == [{"word": taken_back, "kind": "word", "suggestions": [],
+                                 "reason": f"is taken back ({marker!r}): not done"}]
+    result = synthesize("home", utterance, ["home base", "kitchen"])
+    assert result.code == 0 and not any("bedroom" in line for line in result.out[1:]), result.out
+    assert any("at kitchen" in line for line in result.out)
+    assert f"tabula synthesize: warning: recording 0: '{taken_back}' is taken back ({marker!r}): not done" in result.err
+
+
+def test_a_correction_takes_back_the_last_command_of_the_sentence_before(run_cli):
+    first, second = parsed(run_cli, "home", "Say hello, then go to the bedroom. No wait, go to the kitchen")
+    assert calls(first) == ["say(hello)"] and calls(second) == ["moveTo(kitchen)"]
+    assert [w["word"] for w in first["unused"]] == ["go to the bedroom"] and second["unused"] == []
+
+
+def test_a_corrected_phrase_takes_back_the_command_and_says_to_say_it_again(run_cli):
+    (clause,) = parsed(run_cli, "home", "Bring the toy to the bedroom, I mean the kitchen")
+    assert clause["commands"] == [] and clause["detached"] == ["kitchen"]
+    assert clause["unused"][0]["reason"] == ("is taken back ('I mean'): not done (a corrected phrase is not put in "
+                                             "its place: say the whole command again)")
+
+
+def test_a_correction_word_of_a_domain_is_no_command(run_cli):
+    (clause,) = parsed(run_cli, "office", "Go to the lobby, no wait, go to the kitchen")
+    assert calls(clause) == ["moveTo(kitchen)"], "'wait' is a command of the office domain"
+
+
+@pytest.mark.parametrize("utterance, expected", [
+    ("Say 'no wait' and go to the kitchen", ["say(no wait)", "moveTo(kitchen)"]),
+    ("No, go to the kitchen", ["moveTo(kitchen)"]),
+    ("There is no one in the kitchen, go there", ["moveTo(_)"]),
+    ("Say sorry and go to the kitchen", ["say(sorry)", "moveTo(kitchen)"]),
+])
+def test_no_correction_where_the_words_mean_something_else(run_cli, utterance, expected):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected
+    assert not any("taken back" in w.get("reason", "") for w in clause["unused"])
+
+
+# ---------------------------------------------------------------- speech and the person spoken to
+
+
+@pytest.mark.parametrize("utterance, said", [("Say hello to the person", "hello"),
+                                             ("Say good morning to the person", "good morning"),
+                                             ("Say hello to everyone", "hello")])
+def test_say_to_someone_says_the_words_not_the_addressee(run_cli, utterance, said):
+    """Was: say('hello to the person'), the robot saying its own instructions."""
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == [f"say({said})"]
+    assert clause["detached"] == (["person"] if "person" in utterance else [])
+
+
+@pytest.mark.parametrize("utterance, said", [("Say welcome to the kitchen", "welcome to the kitchen"),
+                                             ("Say 'hello to the person'", "hello to the person")])
+def test_say_keeps_a_place_and_quoted_words(run_cli, utterance, said):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == [f"say({said})"]

@@ -375,7 +375,22 @@ class SentenceReader:
             s = addressed
         elif addressed is not None and verb == "ask":
             s = addressed
-        return self._speech_from(s, limit, event, narrative_check=verb in ADDRESS_VERBS and verb not in SAY_VERBS)
+        found = self._speech_from(s, limit, event, narrative_check=verb in ADDRESS_VERBS and verb not in SAY_VERBS)
+        if found is not None and verb in SAY_VERBS and self.tokens[found.start].kind != "quote":
+            found = self._without_addressee(found)
+        return found
+
+    def _without_addressee(self, speech: SpeechSpan) -> SpeechSpan | None:
+        """Unquoted speech without a last "to <the person spoken to>": "say hello to the person" says "hello" (the
+        person is then an entity of the clause, visited); "say welcome to the store" keeps its words."""
+        end = speech.end
+        while end > speech.start and self.word(end - 1) is None:
+            end -= 1
+        for k in range(speech.start + 1, end):
+            if self.word(k) == "to" and self._addressee(k + 1) == end and self.word(k + 1) not in ("you",):
+                text = span_text(self.text, list(self.tokens[speech.start:k])).strip(SPEECH_TRIM)
+                return SpeechSpan(speech.start, k, text) if text else None
+        return speech
 
     def _speech_from(self, s: int, limit: int, event: bool, narrative_check: bool) -> SpeechSpan | None:
         """The speech starting at ``s``: a quote, or words up to where speech ends."""

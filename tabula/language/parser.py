@@ -20,6 +20,7 @@ from tabula.model.domain import Domain
 from tabula.model.hints import ActionCall, Clause, Hints, Speech, UnusedWord
 from tabula.model.world import World
 from tabula.language.clauses import Part, SentenceReader, Verb
+from tabula.language.corrections import take_back
 from tabula.language.entities import EntityIndex, EntityMatch
 from tabula.language.filling import best_filled
 from tabula.language.lexicon import Lexicon
@@ -72,9 +73,10 @@ class Parser:
         ``previous`` is the utterance of the recording before it: a pronoun with no antecedent in ``text`` may
         point into it (docs/language.md, "Pronouns")."""
         discourse = Discourse(earlier=self.mentions(previous) if previous else ())
+        read = [(reader, spoken, [self._draft(reader, part, n, discourse, spoken) for part in parts])
+                for n, reader, parts, spoken in self._sentences(text, discourse)]
         clauses: list[Clause] = []
-        for n, reader, parts, spoken in self._sentences(text, discourse):
-            drafts = [self._draft(reader, part, n, discourse, spoken) for part in parts]
+        for (reader, spoken, _), drafts in zip(read, take_back(read)):
             clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
         return _patrols_until(Hints(clauses=tuple(clauses)))
 

@@ -211,10 +211,16 @@ class VerbReader:
         """A verb that names its actions only through a broader sense (a WordNet hypernym) is a guess at what was
         meant: reported with what it was read as ("don't disturb the people in the room": avoiding the room)."""
         v = ctx.verb
-        if not (reading.commands or reading.constraints) or not self.lexicon.broadened(v.base or "", v.particle):
+        if not self.lexicon.broadened(v.base or "", v.particle):
+            return reading
+        named = self.command_actions(v)
+        done = {c.action for h in reading.commands for c in h.alternatives}
+        done |= {c.action.action if c.action is not None else self.move for c in reading.constraints
+                 if c.kind in ("avoid", "forbid", "patrol")}
+        if not done & set(named):  # the actions came from elsewhere (a delivery: "return the toy to the chest")
             return reading
         said = " ".join(w for w in (ctx.reader.word(v.index), v.particle) if w)
-        actions = ", ".join(self.command_actions(v))
+        actions = ", ".join(named)
         report = UnusedWord(word=said, kind="verb", reason=f"names no action itself: it is read as {actions}, "
                                                            "through a broader sense of it (WordNet)")
         return replace(reading, unused=reading.unused + ((v.index, report),))
