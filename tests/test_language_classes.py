@@ -589,11 +589,12 @@ def test_an_unknown_object_after_the_recipient_drops_the_command(run_cli, synthe
     (clause,) = parsed(run_cli, "home", utterance)
     assert clause["commands"] == []
     assert [(w["word"], w.get("reason", "")) for w in clause["unused"]] == [
-        ("glass", "is no object of the world or the catalog: 'bring' was not done"), ("water", "")]
+        ("glass", "is no object of the world or the catalog: 'bring' was not done"),
+        ("water", "is no object of the world or the catalog: 'bring' was not done")]
     result = synthesize("home", utterance, ["home base", "garage", "kitchen"])
     assert result.code == 0 and not any("put(" in line or "grab(" in line for line in result.out), result.out
     assert ("tabula synthesize: warning: recording 0: 'glass' is no object of the world or the catalog: "
-            "'bring' was not done; 'water' is no object of the world or the catalog") in result.err
+            "'bring' was not done; 'water' is no object of the world or the catalog: 'bring' was not done") in result.err
 
 
 def test_a_person_named_by_a_pronoun_is_not_grabbed(run_cli):
@@ -799,3 +800,137 @@ def test_say_to_someone_says_the_words_not_the_addressee(run_cli, utterance, sai
 def test_say_keeps_a_place_and_quoted_words(run_cli, utterance, said):
     (clause,) = parsed(run_cli, "home", utterance)
     assert calls(clause) == [f"say({said})"]
+
+
+@pytest.mark.parametrize("utterance, word, reason", [
+    ("Tell customers about the sale", "sale", "is no object of the world or the catalog: 'tell' was not done"),
+    ("Tell the customer the story of Pinocchio", "pinocchio", "is no object of the world or the catalog: 'tell' was not done"),
+    ("Tell the customer about the spill", "spill", "is not narrative: 'tell' was not done"),
+])
+def test_an_unknown_or_wrong_topic_is_never_replaced_by_a_story(run_cli, utterance, word, reason):
+    """Was: tell(customer, _), a hole synthesis fills with some story of the catalog."""
+    (clause,) = parsed(run_cli, "store", utterance)
+    assert clause["commands"] == [] and "customer" in clause["detached"]
+    assert {"word": word, "kind": "object", "suggestions": [], "reason": reason} in clause["unused"]
+
+
+def test_asking_for_something_is_heard_as_that_thing(run_cli):
+    event, command = parsed(run_cli, "store", "If a customer asks for help, take them to the cashiers")
+    assert event["trigger"] == {"action": "say", "args": {"speech": "help"}}, "was say('for help')"
+    assert "moveTo(cashiers)" in calls(command)
+
+
+@pytest.mark.parametrize("utterance, said, detached", [
+    ("Tell the visitor that the elevator is broken", "the elevator is broken", ["visitor"]),  # was tell(visitor, _)
+    ("Tell the nurse that the patient is awake", "the patient is awake", []),  # no nurse in the world: was not done
+])
+def test_tell_someone_that_a_clause_says_the_clause(run_cli, utterance, said, detached):
+    (clause,) = parsed(run_cli, "hospital", utterance)
+    assert calls(clause) == [f"say({said})"] and clause["detached"] == detached
+
+
+# ---------------------------------------------------------------- "do the same", "do it again"
+
+
+@pytest.mark.parametrize("utterance, expected", [
+    # was grab(toy), put(groceries, chest): the toy never put away, and the groceries not picked up
+    ("Pick up the toy and put it in the chest, then do the same with the groceries",
+     ["grab(toy)", "put(toy, chest)", "grab(groceries)", "put(groceries, chest)"]),
+    ("Put the toy in the chest and do the same for the groceries", ["put(toy, chest)", "put(groceries, chest)"]),
+    ("Go to the kitchen and do the same with the bedroom", ["moveTo(kitchen)", "moveTo(bedroom)"]),
+    ("Say hello, then do the same", ["say(hello)", "say(hello)"]),  # was say('hello, then do the same')
+])
+def test_do_the_same_repeats_the_commands_said_before(run_cli, utterance, expected):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected and clause["unused"] == [] and clause["detached"] == []
+
+
+def test_do_it_again_repeats_the_sentence_before():
+    from tabula.language import parse_utterance
+
+    hints = parse_utterance("Go to the kitchen. Do it again.", load_domain("home"))
+    assert [[c.alternatives[0].action for c in clause.commands] for clause in hints.clauses] == [["moveTo"], ["moveTo"]]
+
+
+@pytest.mark.parametrize("utterance, word, reason", [
+    ("Do it again", "Do it again", "repeats nothing said before it: not done"),
+    ("Put the toy in the chest, then do the same with the kitchen", "kitchen",
+     "fits no argument of the commands said before: 'do the same' was not done"),
+])
+def test_a_repeat_that_cannot_be_done_is_reported(run_cli, utterance, word, reason):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert {"word": word, "reason": reason} in [{"word": w["word"], "reason": w.get("reason")} for w in clause["unused"]]
+    assert calls(clause) == ([] if utterance == "Do it again" else ["put(toy, chest)"])
+
+
+def test_do_not_is_still_a_negation(run_cli):
+    (clause,) = parsed(run_cli, "home", "Do not go to the kitchen")
+    assert clause["commands"] == [] and [c["kind"] for c in clause["constraints"]] == ["avoid"]
+
+
+@pytest.mark.parametrize("utterance, expected", [("Put away everything", ["put(_, _)"]),
+                                                 ("Put everything in the chest", ["put(_, chest)"])])
+def test_everything_is_reported_never_one_thing_silently(run_cli, utterance, expected):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected
+    assert [(w["word"], w["reason"]) for w in clause["unused"]] == [("everything", EVERY)]
+
+
+# ---------------------------------------------------------------- numbers of things, order, relative places
+
+
+QUANTITY = "is a number of things, which is not supported: the command is done once, for the one named"
+
+
+@pytest.mark.parametrize("utterance, expected, number", [
+    ("Bring 3 groceries to the kitchen", ["put(groceries, kitchen)"], "3"),  # was put(groceries, _): kitchen lost
+    ("Put two toys in the chest", ["put(toy, chest)"], "two"),  # was "was not used (did you mean aisle_2, toy?)"
+])
+def test_a_number_of_things_is_reported_and_keeps_the_object_direct(run_cli, utterance, expected, number):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected
+    assert clause["unused"] == [{"word": number, "kind": "word", "suggestions": [], "reason": QUANTITY}]
+
+
+def test_one_thing_and_counts_of_times_are_no_number_of_things(run_cli):
+    (clause,) = parsed(run_cli, "home", "Put one toy in the chest")
+    assert calls(clause) == ["put(toy, chest)"] and clause["unused"] == []
+    (clause,) = parsed(run_cli, "home", "Say hello three times to the person")  # the count, then the person
+    assert calls(clause) == ["say(hello)"] * 3 and clause["detached"] == ["person"]
+
+
+@pytest.mark.parametrize("utterance, said", [("Go to the second room", "second room"),
+                                             ("Go to the next room", "next room")])
+def test_one_picked_by_its_order_is_reported(run_cli, utterance, said):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == ["moveTo(_)"]
+    assert [(w["word"], w["reason"].startswith("picks one by its order")) for w in clause["unused"]] == [(said, True)]
+
+
+@pytest.mark.parametrize("utterance, expected, said, reason", [
+    # was moveTo(kitchen): the room next to the kitchen is not the kitchen
+    ("Go to the room next to the kitchen", ["moveTo(_)"], "room next to the kitchen",
+     "the place is left open (synthesis picks it along the sketch)"),
+    ("Go next to the kitchen", ["moveTo(kitchen)"], "next to the kitchen", "the robot goes to kitchen itself"),
+    ("Put the toy behind the chest", [], "behind the chest", "'put' was not done"),  # was put(toy, chest)
+    ("Put the toy in front of the chest", [], "in front of the chest", "'put' was not done"),
+])
+def test_a_place_said_by_another_place_is_never_that_place_silently(run_cli, utterance, expected, said, reason):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected
+    assert {"word": said, "kind": "word", "suggestions": [],
+            "reason": f"says where by another place, which is not supported: {reason}"} in clause["unused"]
+
+
+def test_or_else_is_an_alternative(run_cli):
+    (clause,) = parsed(run_cli, "home", "Go to the kitchen or else the bedroom")
+    assert [len(h["alternatives"]) for h in clause["commands"]] == [2] and clause["detached"] == []
+
+
+def test_a_noun_that_is_also_a_verb_does_not_split_a_command(run_cli):
+    """Was two moves and "'station' names no action itself": a guessed verb inside a noun phrase heads nothing."""
+    (clause,) = parsed(run_cli, "home", "Go to the charging station")  # no charging station in this world
+    assert calls(clause) == ["moveTo(_)"]
+    assert [w["word"] for w in clause["unused"]] == ["charging", "station"]
+    (clause,) = parsed(run_cli, "store", "Go to the charging station")
+    assert calls(clause) == ["moveTo(charging station)"]

@@ -46,6 +46,7 @@ from tabula.language.words import (
     SPEECH_OPENERS,
     SUBORDINATORS,
     VERBS_BUT_BEFORE_YOU,
+    REPEATS,
 )
 
 __all__ = ["SpeechSpan", "Verb", "Part", "SentenceReader", "SPEECH_TRIM"]
@@ -127,11 +128,22 @@ class SentenceReader:
         if i not in self._verb_cache:
             word = self.word(i)
             blocked = word is None or i in self._entity_at or self.word(i - 1) in BLOCKS_VERB
-            if not blocked and word in VERBS_BUT_BEFORE_YOU:
+            if not blocked and word == "do" and self.repeat_length(i):
+                self._verb_cache[i] = "do"
+            elif not blocked and word in VERBS_BUT_BEFORE_YOU:
                 self._verb_cache[i] = None if self.word(i + 1) in ("you", "u", "ya") else word
             else:
                 self._verb_cache[i] = None if blocked else self._lex.base_form(word)  # type: ignore[arg-type]
         return self._verb_cache[i]
+
+    def repeat_length(self, i: int) -> int:
+        """How many words after *do* at ``i`` make it the commands said before (:data:`REPEATS`; 0: none)."""
+        if self.word(i) != "do":
+            return 0
+        for words in REPEATS:
+            if tuple(self.word(i + 1 + k) for k in range(len(words))) == words:
+                return len(words)
+        return 0
 
     def is_negator(self, i: int) -> bool:
         """True for a word that negates the verb after it: not, never, don't, without..."""
@@ -307,7 +319,12 @@ class SentenceReader:
         """Whether the verb at ``k`` heads a command of its own (a negated verb always does)."""
         if not after_head or self._joined(k) or self.negator_before(k) is not None or self.avoid_at(k):
             return True
-        return bool(self._lex.actions(verb, self._adjacent_particle(k, verb, end), "command"))
+        if self.repeat_length(k):
+            return True
+        # unjoined, only a verb that names a command outright (not through a broader sense) heads one of its own:
+        # "go to the charging station" is one move ("station" is a verb whose hypernym is a move)
+        particle = self._adjacent_particle(k, verb, end)
+        return bool(self._lex.actions(verb, particle, "command")) and not self._lex.broadened(verb, particle)
 
     def avoid_at(self, k: int) -> int:
         """The length of an avoid phrase ("avoid", "stay away from") starting at ``k`` (0: none)."""
@@ -368,6 +385,8 @@ class SentenceReader:
         if verb in HEAR_VERBS:
             while self.word(s) in HEAR_SKIP:
                 s += 1
+        if event and verb == "ask" and self.word(s) == "for":  # "if a customer asks for help": "help" is heard
+            s += 1
         addressed = self._addressee(s)
         if verb in ADDRESS_VERBS and verb not in SAY_VERBS:
             if addressed is None:
@@ -388,14 +407,19 @@ class SentenceReader:
             end -= 1
         for k in range(speech.start + 1, end):
             if self.word(k) == "to" and self._addressee(k + 1) == end and self.word(k + 1) not in ("you",):
+                k = count_start(self, speech.start, k)  # "say hello three times to the person"
                 text = span_text(self.text, list(self.tokens[speech.start:k])).strip(SPEECH_TRIM)
                 return SpeechSpan(speech.start, k, text) if text else None
         return speech
 
     def _speech_from(self, s: int, limit: int, event: bool, narrative_check: bool) -> SpeechSpan | None:
-        """The speech starting at ``s``: a quote, or words up to where speech ends."""
+        """The speech starting at ``s``: a quote, or words up to where speech ends ("that" and a clause is speech,
+        never a narrative: "tell the visitor that the elevator is broken")."""
+        opened = s
         while s < limit and (self.word(s) in SPEECH_OPENERS or (self.tokens[s].text in SPEECH_OPENERS)):
             s += 1
+        if s > opened and self.word(opened) == "that" and self._verbal_from(s):
+            narrative_check = False
         if s < limit and self.tokens[s].kind == "quote":
             text = self.tokens[s].quoted.strip(SPEECH_TRIM)
             return SpeechSpan(s, s + 1, " ".join(text.split())) if text else None
@@ -421,7 +445,8 @@ class SentenceReader:
             k = at + size
             question = self.word(k) in _ASK_CLAUSE | QUESTION_WORDS
             request = self.word(k) == "to" and self.verb_at(k + 1) is not None
-            if (question or request) and self._unnamed(at, k):
+            said = self.word(k) == "that" and self._verbal_from(k + 1)  # "tell the nurse that the patient is awake"
+            if (question or request or said) and self._unnamed(at, k):
                 return k
         return None
 
@@ -452,4 +477,4 @@ class SentenceReader:
         negated = self.negated_verb_after(k)
         if negated is not None:
             k = negated
-        return k < limit and self._lemma_command_at(k)
+        return k < limit and (self._lemma_command_at(k) or bool(self.repeat_length(k)))

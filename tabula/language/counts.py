@@ -13,7 +13,7 @@ from typing import Protocol
 
 from tabula.language.words import COUNT_NOUNS, COUNT_WORDS, MANNER_WORDS, NUMBERS
 
-__all__ = ["Count", "count_at", "count_start", "find_count", "schedule_at", "find_schedules", "SCHEDULE_UNITS",
+__all__ = ["Count", "count_at", "count_start", "find_count", "number", "schedule_at", "find_schedules", "SCHEDULE_UNITS",
            "time_at", "find_times"]
 
 SCHEDULE_UNITS = frozenset({"second", "seconds", "minute", "minutes", "hour", "hours", "day", "days", "week", "weeks",
@@ -34,7 +34,7 @@ class Count:
     end: int
 
 
-def _number(word: str | None) -> int | None:
+def number(word: str | None) -> int | None:
     """The value of a number word or of digits, or None."""
     if word is None:
         return None
@@ -47,9 +47,9 @@ def _said_count(reader: _Words, i: int) -> Count | None:
     word = reader.word(i)
     if word in COUNT_WORDS:
         return Count(COUNT_WORDS[word], i, i + 1)
-    number = _number(word)
-    if number is not None and reader.word(i + 1) in COUNT_NOUNS:
-        return Count(number, i, i + 2)
+    value = number(word)
+    if value is not None and reader.word(i + 1) in COUNT_NOUNS:
+        return Count(value, i, i + 2)
     return None
 
 
@@ -71,7 +71,7 @@ def schedule_at(reader: _Words, i: int) -> int | None:
     if reader.word(i + 1) == "time" and reader.word(i + 2) is None:  # "say hello every time": no event follows
         return i + 2
     j = i + 1
-    if _number(reader.word(j)) is not None or reader.word(j) in ("other", "few"):
+    if number(reader.word(j)) is not None or reader.word(j) in ("other", "few"):
         j += 1
     return j + 1 if reader.word(j) in SCHEDULE_UNITS else None
 
@@ -95,11 +95,11 @@ def _clock_end(reader: _Words, j: int) -> int | None:
     word = reader.word(j)
     if word is not None and _CLOCK_TOKEN.fullmatch(word):
         return j + 1
-    if _number(word) is None:
+    if number(word) is None:
         return None
     if reader.word(j + 1) in MERIDIEM:
         return j + 2
-    if reader.word(j + 1) is None and _number(reader.word(j + 2)) is not None:  # "5:30" (the colon is no word)
+    if reader.word(j + 1) is None and number(reader.word(j + 2)) is not None:  # "5:30" (the colon is no word)
         return j + 4 if reader.word(j + 3) in MERIDIEM else j + 3
     return None
 
@@ -118,7 +118,7 @@ def time_at(reader: _Words, i: int) -> int | None:
         return i + 3
     if word in ("in", "for", "within"):
         j = i + 1 + (nxt == "a" and reader.word(i + 2) == "few")
-        if reader.word(j) in ("a", "an", "few") or _number(reader.word(j)) is not None:
+        if reader.word(j) in ("a", "an", "few") or number(reader.word(j)) is not None:
             return j + 2 if reader.word(j + 1) in DELAY_UNITS else None
     return _clock_end(reader, i + 1 if word in CLOCK_PREPOSITIONS else i)
 

@@ -113,9 +113,11 @@ class Parser:
             span = tuple(entities[bisect_right(starts, verb.index):bisect_left(starts, verb.end)])
             pronouns = Pronouns(discourse, sentence, [(k, reader.word(k)) for k in range(verb.index + 1, verb.end)
                                                       if reader.word(k) in PRONOUN_AGREEMENT and k not in spoken])
-            reading = self._verbs.read(VerbContext(reader, part, verb, span, pronouns, discourse.last_calls))
+            reading = self._verbs.read(VerbContext(reader, part, verb, span, pronouns, discourse.last_calls,
+                                                   discourse.said_before(sentence)))
             if reading.commands:
                 discourse.last_calls = reading.commands[-1].alternatives
+            discourse.said.append((sentence, reading.commands))
             readings.append(reading)
         used = frozenset(e for r in readings for e in r.used)
         avoided, taken, read = negated_paths(reader, entities, self._place, used)

@@ -23,7 +23,7 @@ from typing import Sequence
 from tabula.model.domain import Domain
 from tabula.model.hints import ActionCall, CommandHint, Constraint, Hole, Speech, UnusedWord
 from tabula.language.clauses import Part, SentenceReader, Verb
-from tabula.language.counts import find_count
+from tabula.language.counts import find_count, number
 from tabula.language.entities import EntityMatch
 from tabula.language.filling import Filled, best_filled, substitute_pair
 from tabula.language.lexicon import Lexicon
@@ -36,7 +36,7 @@ from tabula.language.words import (
     ADDRESSEES, ASPECT_VERBS, AVOID_PHRASES, CHECK_VERBS, CLOSED_WORDS, DELIVERY_VERBS, DESTINATION_PREPOSITIONS, EDGE_WORDS,
     ESCORT_VERBS, GREETINGS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS, MAX_REPEAT, NARRATIVE_DELIVERY_VERBS,
     NEGATION_CANCELLERS, NEGATION_GAP, PATROL_ADVERBS, PATROL_PHRASES, PATROL_VERBS, PRONOUN_AGREEMENT, SAY_VERBS,
-    SPEAKER,
+    CATEGORY_NOUNS, RELATIVE_PLACES, SPEAKER,
 )
 
 __all__ = ["Reading", "VerbContext", "VerbReader"]
@@ -45,6 +45,9 @@ _GIVE_VERBS = frozenset({"give", "hand", "pass", "bring"})
 _BEFORE_THE_OBJECT = MANNER_WORDS | HEDGES | {"please", "kindly", "just", "also", "now", "immediately", "really"}
 """Words that may stand between a verb and its direct object ("bring quickly the groceries to the kitchen")."""
 _OBJECT_PREPOSITIONS = DESTINATION_PREPOSITIONS | {"in", "on"}
+_ARGUMENT_PREPOSITIONS = _OBJECT_PREPOSITIONS | {"about", "of"}
+"""Words after which an unknown word stands where an argument would ("tell them about the sale", "the story of
+Pinocchio")."""
 
 
 @dataclass(frozen=True)
@@ -80,6 +83,8 @@ class VerbContext:
     entities: tuple[EntityMatch, ...]
     pronouns: Pronouns
     previous: tuple[ActionCall, ...]
+    earlier: tuple[CommandHint, ...] = ()
+    """The commands said before the verb (this sentence's, or else the last earlier sentence's): "do the same"."""
 
     @property
     def verb_tokens(self) -> frozenset[int]:
@@ -119,6 +124,8 @@ class VerbReader:
 
     def read(self, ctx: VerbContext) -> Reading:
         """The reading of one command verb."""
+        if ctx.verb.base == "do" and ctx.reader.repeat_length(ctx.verb.index):
+            return self._repeat(ctx)
         roles = span_roles(ctx.reader, ctx.entities, ctx.verb.index)
         args = [s.entity for s in roles if s.role == "argument"]
         joined = [s for s in roles if s.role in ("and", "or")]
@@ -132,7 +139,7 @@ class VerbReader:
             if negator is not None:
                 reading = self._negate(ctx, reading, negator)
             else:
-                reading = self._speaker(ctx, reading)
+                reading = self._relative_places(ctx, self._speaker(ctx, reading))
         relations = tuple((s.role, s.entity) for s in roles if s.role in ("before", "after", "until"))
         reading = self._broadened(ctx, reading)
         return replace(reading, relations=relations, negated=negator is not None,
@@ -207,6 +214,42 @@ class VerbReader:
 
     # ------------------------------------------------------------ roles
 
+    def _repeat(self, ctx: VerbContext) -> Reading:
+        """*do the same (with / for X)*, *do it again*: the commands said before it again — with X, those that name
+        something X can stand for, X in its place ("pick up the toy and put it in the chest, then do the same with
+        the groceries": grab and put the groceries). Nothing to repeat, or nothing X fits, is reported."""
+        i = ctx.verb.index
+        stop = i + 1 + ctx.reader.repeat_length(i)
+        tokens = frozenset(range(i, stop))
+        said = " ".join(ctx.reader.tokens[k].text for k in range(i, stop))
+        text = ctx.text_from(i)
+        if not ctx.earlier:
+            report = UnusedWord(word=said, kind="word", reason="repeats nothing said before it: not done")
+            return Reading(tokens=tokens, unused=((i, report),), text=text)
+        instead = next((e for e in ctx.entities if e.start >= stop), None)
+        if instead is None:
+            return Reading(commands=ctx.earlier, tokens=tokens, moves=self._moves(ctx.earlier), text=text)
+        replaced = self._replaced_by(ctx.earlier, instead)
+        if replaced is None:
+            report = UnusedWord(word=instead.name, kind="object",
+                                reason=f"fits no argument of the commands said before: {said!r} was not done")
+            return Reading(tokens=tokens, quiet=frozenset({instead}), unused=((instead.start, report),), text=text)
+        hints = tuple(CommandHint(alternatives=tuple(
+            c.model_copy(update={"args": tuple(instead.name if a == replaced else a for a in c.args)})
+            for c in h.alternatives)) for h in ctx.earlier if any(replaced in c.args for c in h.alternatives))
+        return Reading(commands=hints, used=frozenset({instead}), tokens=tokens, moves=self._moves(hints), text=text)
+
+    def _replaced_by(self, hints: Sequence[CommandHint], entity: EntityMatch) -> str | None:
+        """The first argument of ``hints`` (in order) that ``entity`` can stand for: a name, of a parameter whose
+        category is one of the entity's, and not the entity itself."""
+        for h in hints:
+            for call in h.alternatives:
+                for param, arg in zip(self.domain.action(call.action).params, call.args):
+                    if isinstance(arg, str) and not param.is_speech and param.category in entity.categories \
+                            and arg != entity.name:
+                        return arg
+        return None
+
     def _broadened(self, ctx: VerbContext, reading: Reading) -> Reading:
         """A verb that names its actions only through a broader sense (a WordNet hypernym) is a guess at what was
         meant: reported with what it was read as ("don't disturb the people in the room": avoiding the room)."""
@@ -234,8 +277,9 @@ class VerbReader:
         """The verb's direct objects: entities right after it (or after each other), or a resolved pronoun."""
         out: list[EntityMatch] = []
         last = ctx.last_verb_token
-        for e in args:
-            if lead_index(ctx.reader, e.start, ctx.verb.index, _BEFORE_THE_OBJECT if not out else frozenset()) != last:
+        numbers = frozenset(w for k in range(last + 1, ctx.verb.end) if (w := ctx.reader.word(k)) and number(w) is not None)
+        for e in args:  # a number of things ("bring 3 groceries") is reported, and passed over here
+            if lead_index(ctx.reader, e.start, ctx.verb.index, _BEFORE_THE_OBJECT | numbers if not out else frozenset()) != last:
                 break
             out.append(e)
             last = e.end - 1
@@ -484,6 +528,54 @@ class VerbReader:
                                             "(synthesis fills it from the world along the sketch)")) for k in at)
         return replace(reading, unused=reading.unused + found)
 
+    def _relation_before(self, ctx: VerbContext, e: EntityMatch) -> tuple[int, int] | None:
+        """The tokens of a relative place right before entity ``e`` ("next to" the kitchen), or None."""
+        reader = ctx.reader
+        end = lead_index(reader, e.start, ctx.verb.index) + 1
+        for words in RELATIVE_PLACES:
+            start = end - len(words)
+            if start > ctx.verb.index and tuple(reader.word(k) for k in range(start, end)) == words:
+                return start, end
+        return None
+
+    def _relative_places(self, ctx: VerbContext, reading: Reading) -> Reading:
+        """An entity said as where something else is ("go to the room *next to* the kitchen", "put the toy *behind*
+        the chest") is no argument: the robot cannot go or put by another place. A move to "the room next to X" has
+        its place left open; a move "next to X" goes to X itself; any other command is not done. Each is reported."""
+        reader, said = ctx.reader, " ".join(w for w in (ctx.reader.word(ctx.verb.index), ctx.verb.particle) if w)
+        for e in sorted(reading.used, key=lambda m: m.start):
+            found = self._relation_before(ctx, e)
+            if found is None:
+                continue
+            start, _ = found
+            phrase = " ".join(reader.tokens[k].text for k in range(start, e.end))
+            moves = [h for h in reading.commands for c in h.alternatives if c.action == self.move and e.name in c.args]
+            others = [h for h in reading.commands if h not in moves and any(e.name in c.args for c in h.alternatives)]
+            described = reader.word(start - 1) in CATEGORY_NOUNS  # "the room next to the kitchen": another room
+            head = "says where by another place, which is not supported: "
+            if others or not moves:
+                kept = tuple(h for h in reading.commands if h not in others)
+                reason = head + f"{said!r} was not done"
+            elif described:
+                hole = Hole(category=self.place_category)
+                kept = tuple(CommandHint(alternatives=tuple(
+                    c.model_copy(update={"args": tuple(hole if a == e.name else a for a in c.args)})
+                    if c.action == self.move else c for c in h.alternatives)) if h in moves else h
+                    for h in reading.commands)
+                phrase = " ".join(reader.tokens[k].text for k in range(start - 1, e.end))
+                start -= 1
+                reason = head + "the place is left open (synthesis picks it along the sketch)"
+            else:
+                kept = reading.commands
+                reason = head + f"the robot goes to {e.name} itself"
+            report = UnusedWord(word=phrase, kind="word", reason=reason)
+            used = reading.used if kept is reading.commands else frozenset(
+                m for m in reading.used if any(m.name in c.args for h in kept for c in h.alternatives))
+            reading = replace(reading, commands=kept, used=used, quiet=reading.quiet | ({e} - used),
+                              tokens=reading.tokens | frozenset(range(start, e.start)),
+                              moves=self._moves(kept), unused=reading.unused + ((start, report),))
+        return reading
+
     def _after_recipient(self, ctx: VerbContext, k: int) -> int:
         """Where the direct object starts after a giving verb's recipient ("bring me a glass", "give the nurse a
         towel"): past a pronoun or a person, when something follows it; else ``k``."""
@@ -506,7 +598,7 @@ class VerbReader:
         reader, entity_starts = ctx.reader, {e.start for e in ctx.entities}
         spoken = ctx.verb.speech
         starts = [self._after_recipient(ctx, ctx.last_verb_token + 1)] + [k + 1 for k in range(ctx.verb.index + 1, ctx.verb.end)
-                                             if reader.word(k) in _OBJECT_PREPOSITIONS]
+                                             if reader.word(k) in _ARGUMENT_PREPOSITIONS]
         found = []
         for s in starts:
             k = s
@@ -544,6 +636,20 @@ class VerbReader:
                     return direct, first.category
         return None
 
+    def _wrong_topic(self, ctx: VerbContext, reading: Reading) -> tuple[EntityMatch, str] | None:
+        """An entity after *about / of* that is not of the category a command left a hole for ("tell the customer
+        about the spill": the spill is no narrative, and the hole would be filled with some story)."""
+        holes = [a.category for h in reading.commands for c in h.alternatives if c.action != self.move
+                 for a in c.args if isinstance(a, Hole)]
+        for e in ctx.entities:
+            if e in reading.used or ctx.reader.word(e.start - 1) not in ("about", "of") and not (
+                    ctx.reader.word(e.start - 1) in DETERMINERS and ctx.reader.word(e.start - 2) in ("about", "of")):
+                continue
+            wrong = [c for c in holes if c not in e.categories]
+            if wrong and len(wrong) == len(holes):
+                return e, wrong[0]
+        return None
+
     def _person_pronoun(self, ctx: VerbContext, reading: Reading) -> tuple[EntityMatch, str] | None:
         """A pronoun right after the verb whose one antecedent is a person, where a command left its first argument
         a hole of a physical category ("offer to take them there", them = the visitor): the hole would be filled
@@ -575,7 +681,7 @@ class VerbReader:
         reports = tuple((k, UnusedWord(word=ctx.reader.word(k) or "", kind=kind,  # type: ignore[arg-type]
                                        reason=f"is no {kind} of the world or the catalog: {said!r} was not done"))
                         for k, kind in self._unknown_objects(ctx))
-        wrong = self._wrong_object(ctx, reading)
+        wrong = self._wrong_object(ctx, reading) or self._wrong_topic(ctx, reading)
         if wrong is not None:
             entity, category = wrong
             reports += ((entity.start, UnusedWord(word=entity.name, kind="object",

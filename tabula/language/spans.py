@@ -30,7 +30,8 @@ DETERMINERS = frozenset({"the", "a", "an", "my", "your", "his", "her", "its", "o
 """Words skipped when looking for what governs a noun phrase."""
 
 _SKIPPED_BEFORE_COORDINATION = frozenset({"to", "into", "onto", "in", "on", "at", "back", "also", "finally", "again",
-                                          "over", "through", "by", "from", "inside", "next", "lastly", "afterwards"})
+                                          "over", "through", "by", "from", "inside", "next", "lastly", "afterwards",
+                                          "else"})
 _COORDINATORS = {"and": "and", ",": "and", "then": "and", "plus": "and", "or": "or"}
 _SKIPPED_BEFORE_RELATION = frozenset({"to", "into", "visiting", "you", "have", "been", "going", "reaching", "entering",
                                       "gone", "i", "we", "checking", "seeing", "through", "at", "in", "first"})

@@ -20,7 +20,7 @@ from typing import Callable, Iterable, Sequence
 
 from tabula.model.hints import UnusedWord
 from tabula.language.clauses import Part, SentenceReader
-from tabula.language.counts import find_schedules, find_times
+from tabula.language.counts import find_schedules, find_times, number
 from tabula.language.spans import DETERMINERS
 from tabula.language.words import (ASPECT_VERBS, CLOSED_WORDS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS,
                                    PRO_SPEECH)
@@ -39,8 +39,12 @@ _MANNER = "says how, which is not supported: the program says what the robot doe
 _HEDGE = "makes it uncertain, which is not supported: the program does it anyway (say 'if ...' for a condition)"
 _TIME = ("is a time, which is not supported: the program runs when it is started, or on its event "
          "(say 'when ...' for an event)")
+_QUANTITY = "is a number of things, which is not supported: the command is done once, for the one named"
 _EVERY = ("stands for all of them, which is not supported: one is left open (synthesis picks it along the sketch; "
           "name each one, or sketch each one)")
+_ORDINAL = ("picks one by its order, which is not supported: one is left open (synthesis picks it along the sketch; "
+            "name it)")
+_ORDINALS = frozenset({"first", "second", "third", "fourth", "fifth", "last", "next", "other"})
 _ALL = frozenset({"every", "each", "all"})
 _QUANTIFIED = frozenset({"room", "rooms", "place", "places", "area", "areas", "spot", "spots", "thing", "things",
                          "item", "items", "object", "objects"})
@@ -182,12 +186,16 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
         skip = skip | set(range(i, stop))
     for i, stop in _quantified(reader, part.start, part.end):
         if not skip & set(range(i, stop)):
-            found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=_EVERY)))
+            reason = _ORDINAL if reader.word(i) in _ORDINALS else _EVERY
+            found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=reason)))
             skip = skip | set(range(i, stop))
     entity_starts = {e.start for e in reader.entities}
     loose = []
     for k in range(part.start, part.end):
         if k in skip:
+            continue
+        if (number(reader.word(k)) or 0) > 1 and k + 1 in entity_starts:  # "put two toys in the chest"
+            found.append((k, UnusedWord(word=reader.tokens[k].text, kind="word", reason=_QUANTITY)))
             continue
         if reader.word(k) in _SAID_OF:  # passed over like a grammar word, but it asked for something
             found.append((k, UnusedWord(word=reader.word(k) or "", kind="word", reason=_SAID_OF[reader.word(k)])))
@@ -210,13 +218,16 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
 
 
 def _quantified(reader: SentenceReader, start: int, end: int) -> list[tuple[int, int]]:
-    """Token ranges of "all of" a category ("every room", "all the rooms", "each of the places", "everywhere"):
+    """Token ranges of "all of" a category ("every room", "all the rooms", "each of the places", "everywhere",
+    "everything") or of one picked by its order ("the second room", "the next room"):
     the category noun stands for one hole, so the quantifier would be lost."""
     found = []
     for k in range(start, end):
         word = reader.word(k)
-        if word == "everywhere":
+        if word in ("everywhere", "everything"):
             found.append((k, k + 1))
+        elif word in _ORDINALS and k + 1 < end and reader.word(k + 1) in _QUANTIFIED:  # "the second room"
+            found.append((k, k + 2))
         elif word in _ALL:
             j = k + 1
             while j < end and reader.word(j) in ("the", "of"):

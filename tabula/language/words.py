@@ -97,6 +97,17 @@ PRONOUNS = frozenset(
 )
 """Pronouns (and pro-forms): an argument named by one of them is left as a hole."""
 
+REPEATS = (("the", "same", "thing", "again"), ("the", "same", "again"), ("the", "same", "thing"), ("the", "same"),
+           ("it", "again"), ("that", "again"), ("this", "again"), ("so", "again"))
+"""Words after *do* that make it stand for the commands said before ("do the same with the groceries", "do it
+again"), longest first."""
+
+RELATIVE_PLACES = (("to", "the", "left", "of"), ("to", "the", "right", "of"), ("in", "front", "of"), ("next", "to"),
+                   ("close", "to"), ("across", "from"), ("left", "of"), ("right", "of"), ("near",), ("beside",),
+                   ("behind",), ("opposite",))
+"""Words that say where by another place ("the room next to the kitchen", "put the toy behind the chest"),
+longest first."""
+
 SPEAKER = frozenset({"me", "us"})
 """The person speaking, as an argument ("bring me the groceries", "come to me"): someone the robot cannot locate."""
 
