@@ -152,7 +152,7 @@ PARAPHRASES = [
      "command moveTo(kitchen); grab(groceries); put(groceries, cabinets)"),
     ("Say hello and go to the kitchen", "command say('hello'); moveTo(kitchen)"),
     ("Grab the toy, then put it in the chest", "command grab(toy); put(toy, chest)"),
-    ("go grab the toy", "command moveTo(_); grab(toy)"),
+    ("go grab the toy", "command grab(toy)"),  # "go" before a verb adds no move of its own
     # punctuation and quotes
     ('Say "when you are ready, come in" and go to the lobby',
      "command say('when you are ready, come in'); moveTo(lobby)"),

@@ -934,3 +934,40 @@ def test_a_noun_that_is_also_a_verb_does_not_split_a_command(run_cli):
     assert [w["word"] for w in clause["unused"]] == ["charging", "station"]
     (clause,) = parsed(run_cli, "store", "Go to the charging station")
     assert calls(clause) == ["moveTo(charging station)"]
+
+
+@pytest.mark.parametrize("utterance, expected, remark", [
+    # was always !at(bedroom) & always !at(person), and 'sleeping' not used
+    ("Please don't go into the bedroom, the person is sleeping", [], "the person is sleeping"),
+    ("Go to the kitchen, the groceries are there", ["moveTo(kitchen)"], "the groceries are there"),
+])
+def test_a_remark_after_a_comma_is_no_item(run_cli, utterance, expected, remark):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected and clause["detached"] == []
+    assert all("person" not in c["property"] for c in clause["constraints"])
+    assert clause["unused"] == [{"word": remark, "kind": "word", "suggestions": [],
+                                 "reason": "is a remark, which is not supported: nothing is done for it"}]
+
+
+def test_a_list_after_a_comma_is_still_a_list(run_cli):
+    (clause,) = parsed(run_cli, "home", "Go to the kitchen, the bedroom and the garage")
+    assert calls(clause) == ["moveTo(kitchen)", "moveTo(bedroom)", "moveTo(garage)"]
+
+
+@pytest.mark.parametrize("utterance, expected, unused", [
+    ("Go pick up the toy", ["grab(toy)"], []),  # was moveTo(_), grab(toy): a move to a place never said
+    ("Go say hello to the person", ["say(hello)"], []),
+    ("Go get the groceries", [], [("get", "verb")]),  # was moveTo(groceries) and 'get' "no place of the world"
+])
+def test_go_before_a_verb_only_says_the_robot_goes_to_do_it(run_cli, utterance, expected, unused):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected
+    assert [(w["word"], w["kind"]) for w in clause["unused"]] == unused
+
+
+@pytest.mark.parametrize("utterance", ["Go back and forth between the kitchen and the bedroom",  # 'forth' was an object
+                                       "Loop through the kitchen and the bedroom"])  # 'loop' named no action
+def test_back_and_forth_and_loop_are_patrols(run_cli, utterance):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == ["moveTo(kitchen)", "moveTo(bedroom)"] and clause["unused"] == []
+    assert [c["property"] for c in clause["constraints"]] == ["always eventually at(kitchen) & always eventually at(bedroom)"]

@@ -30,13 +30,13 @@ from tabula.language.lexicon import Lexicon
 from tabula.language.pronouns import Pronouns
 from tabula.language.questions import direct_speech
 from tabula.language.roles import RoleReading, Roles, speech_actions
-from tabula.language.spans import DETERMINERS, SpanEntity, lead_index, span_roles
+from tabula.language.spans import DETERMINERS, SpanEntity, lead_index, remark_end, span_roles
 from tabula.language.tokens import span_text
 from tabula.language.words import (
     ADDRESSEES, ASPECT_VERBS, AVOID_PHRASES, CHECK_VERBS, CLOSED_WORDS, DELIVERY_VERBS, DESTINATION_PREPOSITIONS, EDGE_WORDS,
     ESCORT_VERBS, GREETINGS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS, MAX_REPEAT, NARRATIVE_DELIVERY_VERBS,
     NEGATION_CANCELLERS, NEGATION_GAP, PATROL_ADVERBS, PATROL_PHRASES, PATROL_VERBS, PRONOUN_AGREEMENT, SAY_VERBS,
-    CATEGORY_NOUNS, RELATIVE_PLACES, SPEAKER,
+    CATEGORY_NOUNS, PATROL_ADVERB_PHRASES, RELATIVE_PLACES, SERIAL_VERBS, SPEAKER,
 )
 
 __all__ = ["Reading", "VerbContext", "VerbReader"]
@@ -126,6 +126,8 @@ class VerbReader:
         """The reading of one command verb."""
         if ctx.verb.base == "do" and ctx.reader.repeat_length(ctx.verb.index):
             return self._repeat(ctx)
+        if ctx.reader.word(ctx.verb.index) in SERIAL_VERBS and any(v.index == ctx.verb.index + 1 for v in ctx.part.verbs):
+            return Reading(tokens=ctx.verb_tokens, text=ctx.text_from(ctx.verb.index))  # "go get": the next verb says it
         roles = span_roles(ctx.reader, ctx.entities, ctx.verb.index)
         args = [s.entity for s in roles if s.role == "argument"]
         joined = [s for s in roles if s.role in ("and", "or")]
@@ -141,7 +143,7 @@ class VerbReader:
             else:
                 reading = self._relative_places(ctx, self._speaker(ctx, reading))
         relations = tuple((s.role, s.entity) for s in roles if s.role in ("before", "after", "until"))
-        reading = self._broadened(ctx, reading)
+        reading = self._remarks(ctx, self._broadened(ctx, reading), [s.entity for s in roles if s.role == "remark"])
         return replace(reading, relations=relations, negated=negator is not None,
                        text=reading.text or ctx.text_from(ctx.verb.index if negator is None else negator))
 
@@ -197,6 +199,10 @@ class VerbReader:
             return (before, v.index)
         moving = v.base in CHECK_VERBS or self.move in self.lexicon.actions(v.base or "", v.particle, "command")
         adverbs = tuple(k for k in range(max(ctx.part.start, v.index - 1), v.end) if reader.word(k) in PATROL_ADVERBS)
+        for k in range(v.index + 1, v.end):
+            for words in PATROL_ADVERB_PHRASES:
+                if tuple(reader.word(k + j) for j in range(len(words))) == words:
+                    adverbs += tuple(range(k, k + len(words)))
         return adverbs + (v.index,) if adverbs and moving else ()
 
     def _patrol(self, ctx: VerbContext, entities: list[EntityMatch]) -> Reading | None:
@@ -250,12 +256,27 @@ class VerbReader:
                         return arg
         return None
 
+    def _remarks(self, ctx: VerbContext, reading: Reading, entities: list[EntityMatch]) -> Reading:
+        """A remark after a comma ("don't go into the bedroom, *the person is sleeping*") is no item and no place:
+        its words are reported as one, its entity neither used nor detached (visiting the sleeping person would
+        mean entering the bedroom)."""
+        reader = ctx.reader
+        for e in entities:
+            end = min(remark_end(reader, e, ctx.verb.index) or e.end, ctx.verb.end)
+            start = lead_index(reader, e.start, ctx.verb.index) + 1
+            phrase = " ".join(reader.tokens[k].text for k in range(start, end))
+            report = UnusedWord(word=phrase, kind="word", reason="is a remark, which is not supported: nothing is "
+                                                                  "done for it")
+            reading = replace(reading, quiet=reading.quiet | {e}, tokens=reading.tokens | frozenset(range(start, end)),
+                              unused=reading.unused + ((start, report),))
+        return reading
+
     def _broadened(self, ctx: VerbContext, reading: Reading) -> Reading:
         """A verb that names its actions only through a broader sense (a WordNet hypernym) is a guess at what was
         meant: reported with what it was read as ("don't disturb the people in the room": avoiding the room)."""
         v = ctx.verb
-        if not self.lexicon.broadened(v.base or "", v.particle):
-            return reading
+        if reading.rule == "patrol" or not self.lexicon.broadened(v.base or "", v.particle):
+            return reading  # a patrol verb is read by the domain's own list, not through a broader sense
         named = self.command_actions(v)
         done = {c.action for h in reading.commands for c in h.alternatives}
         done |= {c.action.action if c.action is not None else self.move for c in reading.constraints

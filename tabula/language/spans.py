@@ -23,7 +23,7 @@ from tabula.language.words import RELATIONS
 
 __all__ = ["Role", "SpanEntity", "DETERMINERS", "span_roles", "lead_index"]
 
-Role = Literal["argument", "and", "or", "excluded", "before", "after", "until"]
+Role = Literal["argument", "and", "or", "excluded", "before", "after", "until", "remark"]
 
 DETERMINERS = frozenset({"the", "a", "an", "my", "your", "his", "her", "its", "our", "their", "this", "that", "these",
                          "those", "some", "any", "every", "each", "all", "both", "either", "another", "other"})
@@ -68,8 +68,27 @@ def _text(reader: _Reader, i: int) -> str | None:
     return reader.word(i)
 
 
+REMARK_COPULAS = frozenset({"is", "are", "was", "were", "isn't", "aren't", "wasn't", "weren't", "'s"})
+"""A copula right after an entity said after a comma makes it the subject of a remark ("..., the person is
+sleeping"), not one more item."""
+
+
+def remark_end(reader: _Reader, e: EntityMatch, floor: int) -> int | None:
+    """Where the remark an entity opens ends (the next punctuation or the end), if it opens one: said after a comma
+    (determiners between), a copula after it."""
+    i = lead_index(reader, e.start, floor)
+    if not (i >= floor and _text(reader, i) == "," and reader.word(e.end) in REMARK_COPULAS):
+        return None
+    k = e.end
+    while k < len(reader.tokens) and reader.word(k) is not None:
+        k += 1
+    return k
+
+
 def _own_role(reader: _Reader, e: EntityMatch, floor: int) -> Role:
-    """The role an entity has from the words right before it."""
+    """The role an entity has from the words right before it (and a copula after it: a remark)."""
+    if remark_end(reader, e, floor) is not None:
+        return "remark"
     i = lead_index(reader, e.start, floor, _SKIPPED_BEFORE_COORDINATION)
     word = _text(reader, i) if i >= floor else None
     if word in _COORDINATORS:

@@ -108,6 +108,10 @@ RELATIVE_PLACES = (("to", "the", "left", "of"), ("to", "the", "right", "of"), ("
 """Words that say where by another place ("the room next to the kitchen", "put the toy behind the chest"),
 longest first."""
 
+SERIAL_VERBS = frozenset({"go", "come"})
+"""Verbs that, right before another verb, only say the robot goes to do it ("go get the groceries", "come pick up
+the toy"): the second verb is the command."""
+
 SPEAKER = frozenset({"me", "us"})
 """The person speaking, as an argument ("bring me the groceries", "come to me"): someone the robot cannot locate."""
 
@@ -220,11 +224,14 @@ FRAME_VERBS = frozenset({"want", "like", "need", "wish", "love", "remember", "fo
 ASPECT_VERBS = frozenset({"keep", "continue", "start", "begin", "go"})
 """Verbs that frame a gerund after them ("keep checking", "go on patrolling"): not reported when one follows."""
 
-PATROL_VERBS = frozenset({"patrol", "monitor", "guard", "circle", "sweep", "survey"})
+PATROL_VERBS = frozenset({"patrol", "monitor", "guard", "circle", "sweep", "survey", "loop"})
 """Verbs that mean keep visiting by themselves: their places become a patrol constraint (and moves)."""
 
 PATROL_ADVERBS = frozenset({"repeatedly", "regularly", "continuously", "constantly", "periodically", "forever"})
 """Adverbs that make the motion or check beside them a patrol ("repeatedly visit the hallway")."""
+
+PATROL_ADVERB_PHRASES = (("back", "and", "forth"), ("to", "and", "fro"), ("over", "and", "over"))
+"""The same in several words ("go back and forth between the kitchen and the bedroom")."""
 
 PATROL_PHRASES = (("keep", "an", "eye", "on"), ("keep", "watch", "over"), ("keep", "watch", "on"), ("watch", "over"),
                   ("keep", "checking", "on"), ("keep", "checking"), ("keep", "visiting"), ("keep", "going", "to"),
