@@ -971,3 +971,21 @@ def test_back_and_forth_and_loop_are_patrols(run_cli, utterance):
     (clause,) = parsed(run_cli, "home", utterance)
     assert calls(clause) == ["moveTo(kitchen)", "moveTo(bedroom)"] and clause["unused"] == []
     assert [c["property"] for c in clause["constraints"]] == ["always eventually at(kitchen) & always eventually at(bedroom)"]
+
+
+@pytest.mark.parametrize("utterance, speech", [("Say hello", "hello"), ("Ask them if they want coffee", "Do you want coffee?")])
+def test_words_to_say_with_no_action_that_says_words_are_not_a_story(run_cli, synthesize, utterance, speech):
+    """The office domain's tell takes a person and a story: was tell(_, _), some story told to someone."""
+    (clause,) = parsed(run_cli, "office", utterance)
+    assert clause["commands"] == []
+    verb = utterance.split()[0].lower()
+    assert clause["unused"] == [{"word": verb, "kind": "verb", "suggestions": [], "reason":
+                                 f"would say {speech!r}, and no action of the domain says words: not done"}]
+    result = synthesize("office", utterance, ["home base", "mail room"])
+    assert result.code == 0 and not any("tell(" in line for line in result.out)
+
+
+def test_unquoted_speech_stops_before_a_giving_verb(run_cli):
+    """Was say('welcome and give them a basket'): the robot saying its instructions."""
+    event, command = parsed(run_cli, "store", "When a customer arrives, say welcome and give them a basket")
+    assert calls(command)[0] == "say(welcome)"

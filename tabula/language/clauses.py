@@ -46,7 +46,7 @@ from tabula.language.words import (
     SPEECH_OPENERS,
     SUBORDINATORS,
     VERBS_BUT_BEFORE_YOU,
-    REPEATS, SERIAL_VERBS,
+    GIVING_VERBS, REPEATS, SERIAL_VERBS,
 )
 
 __all__ = ["SpeechSpan", "Verb", "Part", "SentenceReader", "SPEECH_TRIM"]
@@ -190,9 +190,10 @@ class SentenceReader:
         return verb if self._lex.actions(verb, particle, "command") else None
 
     def _lemma_command_at(self, i: int) -> bool:
-        """True for a base-form verb that a command action lists among its lemmas."""
+        """True for a base-form verb that a command action lists among its lemmas, or a giving verb the argument
+        roles read ("say welcome and give them a basket")."""
         verb = self.verb_at(i)
-        return self._is_base(i, verb) and self._lex.in_lemma_list(verb, "command")
+        return self._is_base(i, verb) and (self._lex.in_lemma_list(verb, "command") or verb in GIVING_VERBS)
 
     def is_auxiliary(self, i: int) -> bool:
         """True for an auxiliary or copula: is, can, I'm."""

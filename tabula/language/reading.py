@@ -426,8 +426,10 @@ class VerbReader:
             found = self.roles.greeting(said, greeting)
             if found is not None:
                 return Reading(commands=found.hints, tokens=ctx.verb_tokens, rule="greeting")
-        filled = best_filled(self.domain, self.command_actions(ctx.verb), self._first_item_args(ctx, args, joined),
-                             speech, ctx.pronouns)
+        actions = self.command_actions(ctx.verb)
+        if speech is not None and ctx.verb.base in SAY_VERBS and not speech_actions(self.domain, actions):
+            return self._nothing_says(ctx, speech)
+        filled = best_filled(self.domain, actions, self._first_item_args(ctx, args, joined), speech, ctx.pronouns)
         if not filled:
             return Reading()
         hints, used = self._coordinated(filled, joined, args)
@@ -435,6 +437,16 @@ class VerbReader:
         if ctx.verb.speech is not None and any(isinstance(a, Speech) for f in filled for a in f.call.args):
             tokens |= frozenset(range(ctx.verb.speech.start, ctx.verb.speech.end))
         return Reading(commands=hints, used=frozenset(used), tokens=tokens, moves=self._moves(hints))
+
+    def _nothing_says(self, ctx: VerbContext, speech: str) -> Reading:
+        """Words to say where no action of the domain says words (the office's *tell* takes a person and a story):
+        not done, and reported, never a story told instead ("say hello" was ``tell(_, _)``)."""
+        v = ctx.verb
+        said = " ".join(w for w in (ctx.reader.word(v.index), v.particle) if w)
+        spoken = frozenset(range(v.speech.start, v.speech.end)) if v.speech is not None else frozenset()
+        report = UnusedWord(word=said, kind="verb", reason=f"would say {speech!r}, and no action of the domain says "
+                                                          "words: not done")
+        return Reading(tokens=ctx.verb_tokens | spoken, unused=((v.index, report),))
 
     def _first_item_args(self, ctx: VerbContext, args: list[EntityMatch], joined: list[SpanEntity]) -> list[EntityMatch]:
         """The arguments the first of *and*-coordinated items may take: all ("put X and Y in Z": Z is shared), but

@@ -108,6 +108,10 @@ RELATIVE_PLACES = (("to", "the", "left", "of"), ("to", "the", "right", "of"), ("
 """Words that say where by another place ("the room next to the kitchen", "put the toy behind the chest"),
 longest first."""
 
+GIVING_VERBS = frozenset({"give", "hand", "pass"})
+"""Verbs the argument roles read as deliveries to a person though no action lists them ("give the person the
+groceries")."""
+
 SERIAL_VERBS = frozenset({"go", "come"})
 """Verbs that, right before another verb, only say the robot goes to do it ("go get the groceries", "come pick up
 the toy"): the second verb is the command."""
