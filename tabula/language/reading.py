@@ -1,5 +1,8 @@
 """One command verb -> its commands, constraints and reports (docs/language.md).
 
+Two verbs stand for something else first: *do the same (with X)* / *do it again* repeats the commands said before
+it, and *go / come* right before another verb leaves the command to that verb.
+
 The readings are tried in this order; the first that applies wins:
 
 1. **avoid** — *avoid X*, *stay away from X*, *keep out of X*...: an avoid constraint on the places X.
@@ -12,7 +15,9 @@ The readings are tried in this order; the first that applies wins:
 Then excluded entities (*but not X*) become avoid or forbid constraints, a count repeats the commands,
 a command whose object is an unknown word is dropped (never filled with something else: the word is
 reported), and a negated verb turns its commands into constraints: moves into an avoid constraint
-on their places, other actions into forbid constraints; it leaves no command.
+on their places, other actions into forbid constraints; it leaves no command. Last, what the reading cannot
+honour is reported (:mod:`tabula.language.caveats`: the speaker, places said by other places, remarks, verbs read
+through a broader sense).
 """
 
 from __future__ import annotations
@@ -22,6 +27,7 @@ from typing import Sequence
 
 from tabula.model.domain import Domain
 from tabula.model.hints import ActionCall, CommandHint, Constraint, Hole, Speech, UnusedWord
+from tabula.language.caveats import Caveats, moves_of
 from tabula.language.clauses import Part, SentenceReader, Verb
 from tabula.language.counts import find_count, number
 from tabula.language.entities import EntityMatch
@@ -30,13 +36,13 @@ from tabula.language.lexicon import Lexicon
 from tabula.language.pronouns import Pronouns
 from tabula.language.questions import direct_speech
 from tabula.language.roles import RoleReading, Roles, speech_actions
-from tabula.language.spans import DETERMINERS, SpanEntity, lead_index, remark_end, span_roles
+from tabula.language.spans import DETERMINERS, SpanEntity, lead_index, span_roles
 from tabula.language.tokens import span_text
 from tabula.language.words import (
     ADDRESSEES, ASPECT_VERBS, AVOID_PHRASES, CHECK_VERBS, CLOSED_WORDS, DELIVERY_VERBS, DESTINATION_PREPOSITIONS, EDGE_WORDS,
     ESCORT_VERBS, GREETINGS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS, MAX_REPEAT, NARRATIVE_DELIVERY_VERBS,
     NEGATION_CANCELLERS, NEGATION_GAP, PATROL_ADVERBS, PATROL_PHRASES, PATROL_VERBS, PRONOUN_AGREEMENT, SAY_VERBS,
-    CATEGORY_NOUNS, PATROL_ADVERB_PHRASES, RELATIVE_PLACES, SERIAL_VERBS, SPEAKER,
+    PATROL_ADVERB_PHRASES, SERIAL_VERBS,
 )
 
 __all__ = ["Reading", "VerbContext", "VerbReader"]
@@ -119,6 +125,7 @@ class VerbReader:
         self.move = domain.move_action
         self.place_category = domain.action(domain.move_action).params[0].category
         self.roles = Roles(domain, self._tell)
+        self.caveats = Caveats(self.move, self.place_category, lexicon, self.command_actions)
 
     # ------------------------------------------------------------ the verb
 
@@ -141,9 +148,10 @@ class VerbReader:
             if negator is not None:
                 reading = self._negate(ctx, reading, negator)
             else:
-                reading = self._relative_places(ctx, self._speaker(ctx, reading))
+                reading = self.caveats.relative_places(ctx, self.caveats.speaker(ctx, reading))
         relations = tuple((s.role, s.entity) for s in roles if s.role in ("before", "after", "until"))
-        reading = self._remarks(ctx, self._broadened(ctx, reading), [s.entity for s in roles if s.role == "remark"])
+        reading = self.caveats.remarks(ctx, self.caveats.broadened(ctx, reading),
+                                       [s.entity for s in roles if s.role == "remark"])
         return replace(reading, relations=relations, negated=negator is not None,
                        text=reading.text or ctx.text_from(ctx.verb.index if negator is None else negator))
 
@@ -255,39 +263,6 @@ class VerbReader:
                             and arg != entity.name:
                         return arg
         return None
-
-    def _remarks(self, ctx: VerbContext, reading: Reading, entities: list[EntityMatch]) -> Reading:
-        """A remark after a comma ("don't go into the bedroom, *the person is sleeping*") is no item and no place:
-        its words are reported as one, its entity neither used nor detached (visiting the sleeping person would
-        mean entering the bedroom)."""
-        reader = ctx.reader
-        for e in entities:
-            end = min(remark_end(reader, e, ctx.verb.index) or e.end, ctx.verb.end)
-            start = lead_index(reader, e.start, ctx.verb.index) + 1
-            phrase = " ".join(reader.tokens[k].text for k in range(start, end))
-            report = UnusedWord(word=phrase, kind="word", reason="is a remark, which is not supported: nothing is "
-                                                                  "done for it")
-            reading = replace(reading, quiet=reading.quiet | {e}, tokens=reading.tokens | frozenset(range(start, end)),
-                              unused=reading.unused + ((start, report),))
-        return reading
-
-    def _broadened(self, ctx: VerbContext, reading: Reading) -> Reading:
-        """A verb that names its actions only through a broader sense (a WordNet hypernym) is a guess at what was
-        meant: reported with what it was read as ("don't disturb the people in the room": avoiding the room)."""
-        v = ctx.verb
-        if reading.rule == "patrol" or not self.lexicon.broadened(v.base or "", v.particle):
-            return reading  # a patrol verb is read by the domain's own list, not through a broader sense
-        named = self.command_actions(v)
-        done = {c.action for h in reading.commands for c in h.alternatives}
-        done |= {c.action.action if c.action is not None else self.move for c in reading.constraints
-                 if c.kind in ("avoid", "forbid", "patrol")}
-        if not done & set(named):  # the actions came from elsewhere (a delivery: "return the toy to the chest")
-            return reading
-        said = " ".join(w for w in (ctx.reader.word(v.index), v.particle) if w)
-        actions = ", ".join(named)
-        report = UnusedWord(word=said, kind="verb", reason=f"names no action itself: it is read as {actions}, "
-                                                           "through a broader sense of it (WordNet)")
-        return replace(reading, unused=reading.unused + ((v.index, report),))
 
     def _tell(self, entities: list[EntityMatch]) -> tuple[tuple[ActionCall, ...], tuple[EntityMatch, ...]]:
         """The filled alternatives of *tell* for ``entities`` (narrative delivery)."""
@@ -480,8 +455,7 @@ class VerbReader:
 
     def _moves(self, hints: Sequence[CommandHint]) -> tuple[str, ...]:
         """The places of the commands that are moves to a named place."""
-        return _unique(a.args[0] for h in hints for a in h.alternatives
-                       if a.action == self.move and a.args and isinstance(a.args[0], str))
+        return moves_of(hints, self.move)
 
     # ------------------------------------------------------------ exclusions, counts, unknown objects
 
@@ -537,77 +511,6 @@ class VerbReader:
             report = UnusedWord(word=word, kind="word", reason=f"is not between 1 and {MAX_REPEAT} repetitions: done once")
             return replace(reading, tokens=tokens, unused=reading.unused + ((count.start, report),))
         return replace(reading, commands=reading.commands * count.times, tokens=tokens)
-
-    def _speaker(self, ctx: VerbContext, reading: Reading) -> Reading:
-        """*me / us* right after the verb or after *to, into, toward(s)*, where a command left a hole: the speaker,
-        whom the robot cannot locate. As the place ("bring me the groceries", "come to me") it is reported and the
-        place left open; as what the command takes ("take me to the kitchen", "take me home": its first argument left a
-        hole) the command is not done."""
-        if not any(isinstance(a, Hole) for h in reading.commands for c in h.alternatives for a in c.args):
-            return reading
-        reader, first = ctx.reader, ctx.last_verb_token + 1
-        at = [k for k in range(first, ctx.verb.end)
-              if reader.word(k) in SPEAKER and (k == first or reader.word(k - 1) in DESTINATION_PREPOSITIONS)]
-        if not at:
-            return reading
-        if at[0] == first and any(c.action != self.move and c.args and isinstance(c.args[0], Hole)
-                                  for h in reading.commands for c in h.alternatives):
-            said = " ".join(w for w in (reader.word(ctx.verb.index), ctx.verb.particle) if w)
-            report = UnusedWord(word=reader.word(first) or "", kind="object",
-                                reason=f"is the speaker, whom the robot cannot locate: {said!r} was not done")
-            return replace(reading, commands=(), used=frozenset(), moves=(), unused=reading.unused + ((first, report),))
-        found = tuple((k, UnusedWord(word=reader.word(k) or "", kind="place",
-                                     reason="is the speaker, whom the robot cannot locate: the place is left open "
-                                            "(synthesis fills it from the world along the sketch)")) for k in at)
-        return replace(reading, unused=reading.unused + found)
-
-    def _relation_before(self, ctx: VerbContext, e: EntityMatch) -> tuple[int, int] | None:
-        """The tokens of a relative place right before entity ``e`` ("next to" the kitchen), or None."""
-        reader = ctx.reader
-        end = lead_index(reader, e.start, ctx.verb.index) + 1
-        for words in RELATIVE_PLACES:
-            start = end - len(words)
-            if start > ctx.verb.index and tuple(reader.word(k) for k in range(start, end)) == words:
-                return start, end
-        return None
-
-    def _relative_places(self, ctx: VerbContext, reading: Reading) -> Reading:
-        """An entity said as where something else is ("go to the room *next to* the kitchen", "put the toy *behind*
-        the chest") is no argument: the robot cannot go or put by another place. A move to "the room next to X" has
-        its place left open; a move "next to X" goes to X itself; any other command is not done. Each is reported."""
-        reader, said = ctx.reader, " ".join(w for w in (ctx.reader.word(ctx.verb.index), ctx.verb.particle) if w)
-        for e in sorted(reading.used, key=lambda m: m.start):
-            found = self._relation_before(ctx, e)
-            if found is None:
-                continue
-            start, _ = found
-            phrase = " ".join(reader.tokens[k].text for k in range(start, e.end))
-            moves = [h for h in reading.commands for c in h.alternatives if c.action == self.move and e.name in c.args]
-            others = [h for h in reading.commands if h not in moves and any(e.name in c.args for c in h.alternatives)]
-            described = reader.word(start - 1) in CATEGORY_NOUNS  # "the room next to the kitchen": another room
-            head = "says where by another place, which is not supported: "
-            if others or not moves:
-                kept = tuple(h for h in reading.commands if h not in others)
-                reason = head + f"{said!r} was not done"
-            elif described:
-                hole = Hole(category=self.place_category)
-                kept = tuple(CommandHint(alternatives=tuple(
-                    c.model_copy(update={"args": tuple(hole if a == e.name else a for a in c.args)})
-                    if c.action == self.move else c for c in h.alternatives)) if h in moves else h
-                    for h in reading.commands)
-                phrase = " ".join(reader.tokens[k].text for k in range(start - 1, e.end))
-                start -= 1
-                reason = head + "the place is left open (synthesis picks it along the sketch)"
-            else:
-                kept = reading.commands
-                reason = head + f"the robot goes to {e.name} itself"
-            report = UnusedWord(word=phrase, kind="word", reason=reason)
-            used = reading.used if kept is reading.commands else frozenset(
-                m for m in reading.used if any(m.name in c.args for h in kept for c in h.alternatives))
-            reading = replace(reading, commands=kept, used=used, quiet=reading.quiet | ({e} - used),
-                              tokens=reading.tokens | frozenset(range(start, e.start)),
-                              moves=self._moves(kept), unused=reading.unused + ((start, report),))
-        return reading
 
     def _after_recipient(self, ctx: VerbContext, k: int) -> int:
         """Where the direct object starts after a giving verb's recipient ("bring me a glass", "give the nurse a
