@@ -331,7 +331,7 @@ def small_problems(draw):
     return p
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(small_problems())
 def test_astar_matches_brute_force_on_generated_problems(p):
     result = AStarBackend(time_limit=20).solve(p)
