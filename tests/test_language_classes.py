@@ -989,3 +989,14 @@ def test_unquoted_speech_stops_before_a_giving_verb(run_cli):
     """Was say('welcome and give them a basket'): the robot saying its instructions."""
     event, command = parsed(run_cli, "store", "When a customer arrives, say welcome and give them a basket")
     assert calls(command)[0] == "say(welcome)"
+
+
+@pytest.mark.parametrize("utterance, expected, constraint", [
+    ("Put the toy anywhere but the chest", ["put(toy, _)"], "always !put(toy, chest)"),  # was put(toy, chest)
+    ("Go anywhere but the bedroom", ["moveTo(_)"], "always !at(bedroom)"),
+    ("Bring the groceries without the toy", ["put(groceries, _)"], "always !put(toy, _)"),  # the toy was detached
+])
+def test_but_after_anywhere_and_without_exclude(run_cli, utterance, expected, constraint):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert calls(clause) == expected and clause["detached"] == []
+    assert [c["property"] for c in clause["constraints"]] == [constraint]

@@ -36,7 +36,9 @@ _COORDINATORS = {"and": "and", ",": "and", "then": "and", "plus": "and", "or": "
 _SKIPPED_BEFORE_RELATION = frozenset({"to", "into", "visiting", "you", "have", "been", "going", "reaching", "entering",
                                       "gone", "i", "we", "checking", "seeing", "through", "at", "in", "first"})
 _EXCLUDING = {"not": None, "never": None, "except": None, "excluding": None, "for": "except", "than": "other",
-              "from": "apart"}
+              "from": "apart", "without": None}
+_BUT_AFTER = frozenset({"anywhere", "everywhere", "everything", "anything", "all", "any", "everyone", "anyone"})
+"""Words after which *but* excludes ("anywhere but the chest", "everything but the toy")."""
 
 
 class _Reader(Protocol):
@@ -96,6 +98,8 @@ def _own_role(reader: _Reader, e: EntityMatch, floor: int) -> Role:
     j = lead_index(reader, e.start, floor, frozenset({"to", "into", "onto", "in", "on", "at"}))
     before = reader.word(j) if j >= floor else None
     if before in _EXCLUDING and (_EXCLUDING[before] is None or reader.word(j - 1) == _EXCLUDING[before]):
+        return "excluded"
+    if before == "but" and reader.word(j - 1) in _BUT_AFTER:
         return "excluded"
     k = lead_index(reader, e.start, floor, _SKIPPED_BEFORE_RELATION)
     relation = reader.word(k) if k >= floor else None
