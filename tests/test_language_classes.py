@@ -1000,3 +1000,15 @@ def test_but_after_anywhere_and_without_exclude(run_cli, utterance, expected, co
     (clause,) = parsed(run_cli, "home", utterance)
     assert calls(clause) == expected and clause["detached"] == []
     assert [c["property"] for c in clause["constraints"]] == [constraint]
+
+
+WHERE = ("describes a place, which is not supported: the place is left open (synthesis fills it from the world along "
+         "the sketch)")
+
+
+@pytest.mark.parametrize("utterance, said", [("Put the toys where they go", "where they go"),  # 'go' was a move
+                                             ("Put the groceries where they belong", "where they belong")])
+def test_a_place_said_by_what_happens_there_is_left_open_and_reported(run_cli, utterance, said):
+    (clause,) = parsed(run_cli, "home", utterance)
+    assert len(calls(clause)) == 1 and calls(clause)[0].endswith(", _)")
+    assert clause["unused"] == [{"word": said, "kind": "word", "suggestions": [], "reason": WHERE}]

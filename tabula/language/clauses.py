@@ -46,7 +46,7 @@ from tabula.language.words import (
     SPEECH_OPENERS,
     SUBORDINATORS,
     VERBS_BUT_BEFORE_YOU,
-    GIVING_VERBS, REPEATS, SERIAL_VERBS,
+    GIVING_VERBS, REPEATS, SERIAL_VERBS, SUBJECTS,
 )
 
 __all__ = ["SpeechSpan", "Verb", "Part", "SentenceReader", "SPEECH_TRIM"]
@@ -320,6 +320,8 @@ class SentenceReader:
         """Whether the verb at ``k`` heads a command of its own (a negated verb always does)."""
         if not after_head or self._joined(k) or self.negator_before(k) is not None or self.avoid_at(k):
             return True
+        if self.word(k - 1) in SUBJECTS:  # "put the toys where they go": said of them, not to the robot
+            return False
         if self.repeat_length(k) or self.word(k - 1) in SERIAL_VERBS:  # "go get the groceries": get heads
             return True
         # unjoined, only a verb that names a command outright (not through a broader sense) heads one of its own:

@@ -23,7 +23,7 @@ from tabula.language.clauses import Part, SentenceReader
 from tabula.language.counts import find_schedules, find_times, number
 from tabula.language.spans import DETERMINERS
 from tabula.language.words import (ASPECT_VERBS, CLOSED_WORDS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS,
-                                   PRO_SPEECH)
+                                   PRO_SPEECH, SUBJECTS)
 
 __all__ = ["Suggester", "unused_words", "MAX_SUGGESTIONS"]
 
@@ -40,6 +40,8 @@ _HEDGE = "makes it uncertain, which is not supported: the program does it anyway
 _TIME = ("is a time, which is not supported: the program runs when it is started, or on its event "
          "(say 'when ...' for an event)")
 _QUANTITY = "is a number of things, which is not supported: the command is done once, for the one named"
+_WHERE = ("describes a place, which is not supported: the place is left open (synthesis fills it from the world "
+          "along the sketch)")
 _EVERY = ("stands for all of them, which is not supported: one is left open (synthesis picks it along the sketch; "
           "name each one, or sketch each one)")
 _ORDINAL = ("picks one by its order, which is not supported: one is left open (synthesis picks it along the sketch; "
@@ -184,6 +186,10 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
             continue  # inside quoted speech, a schedule, a name, or already reported
         found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=_TIME)))
         skip = skip | set(range(i, stop))
+    for i, stop in _where_clauses(reader, part.start, part.end):
+        if not skip & set(range(i, stop)):
+            found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=_WHERE)))
+            skip = skip | set(range(i, stop))
     for i, stop in _quantified(reader, part.start, part.end):
         if not skip & set(range(i, stop)):
             reason = _ORDINAL if reader.word(i) in _ORDINALS else _EVERY
@@ -215,6 +221,19 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
             word = reader.word(k) or ""
             found.append((k, UnusedWord(word=word, kind=kind, suggestions=suggest.names_for(word))))  # type: ignore[arg-type]
     return tuple(_with_suggestions(w, suggest) for _, w in sorted(found, key=lambda f: f[0]))
+
+
+def _where_clauses(reader: SentenceReader, start: int, end: int) -> list[tuple[int, int]]:
+    """Token ranges of "where <subject> <verb>" ("put the toys where they belong", "... where they go"): a place
+    said by what happens there."""
+    found = []
+    for k in range(start, end - 2):
+        if reader.word(k) == "where" and reader.word(k + 1) in SUBJECTS and reader.word(k + 2) is not None:
+            stop = k + 3
+            while stop < end and reader.word(stop) is not None and stop not in {e.start for e in reader.entities}:
+                stop += 1
+            found.append((k, stop))
+    return found
 
 
 def _quantified(reader: SentenceReader, start: int, end: int) -> list[tuple[int, int]]:

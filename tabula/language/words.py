@@ -112,6 +112,9 @@ GIVING_VERBS = frozenset({"give", "hand", "pass"})
 """Verbs the argument roles read as deliveries to a person though no action lists them ("give the person the
 groceries")."""
 
+SUBJECTS = frozenset({"they", "he", "she", "it", "we", "i"})
+"""Subject pronouns: a verb right after one, inside a command, is no command ("put the toys where they go")."""
+
 SERIAL_VERBS = frozenset({"go", "come"})
 """Verbs that, right before another verb, only say the robot goes to do it ("go get the groceries", "come pick up
 the toy"): the second verb is the command."""
