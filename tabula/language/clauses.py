@@ -54,6 +54,7 @@ __all__ = ["SpeechSpan", "Verb", "Part", "SentenceReader", "SPEECH_TRIM"]
 SPEECH_TRIM = " \t\n.,!?;:\"'“”‘’"
 """Characters trimmed from both ends of speech."""
 
+_MULTIWORD_STARTS = frozenset(words[0] for words in MULTIWORD_SUBORDINATORS)
 _ASK_CLAUSE = frozenset({"if", "whether"})
 
 
@@ -214,10 +215,11 @@ class SentenceReader:
 
     def _opener_words(self, i: int) -> int:
         """How many words of an opener stand at ``i``, verb or no verb."""
-        for words in MULTIWORD_SUBORDINATORS:
+        word = self.word(i)
+        for words in MULTIWORD_SUBORDINATORS if word in _MULTIWORD_STARTS else ():
             if tuple(self.word(i + k) for k in range(len(words))) == words:
                 return len(words)
-        return 1 if self.word(i) in SUBORDINATORS else 0
+        return 1 if word in SUBORDINATORS else 0
 
     def _asked(self, i: int) -> bool:
         """ "say when you are ready", "ask (them / the visitor) if ...": what is said, not a condition."""

@@ -12,6 +12,7 @@ a command of some domains) is no command.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from types import MappingProxyType
 from typing import Sequence
 
 from tabula.model.hints import UnusedWord
@@ -29,6 +30,8 @@ a sentence's start (and *no* and *sorry* only before punctuation too: "no one", 
 corrections)."""
 
 _BEFORE_PUNCTUATION = frozenset({("no",), ("sorry",)})
+_BY_FIRST_WORD = MappingProxyType({w: tuple(m for m in CORRECTIONS if m[0] == w) for w in {m[0] for m in CORRECTIONS}})
+"""The markers by their first word, longest first (a sentence's tokens are tried against these only)."""
 
 
 @dataclass(frozen=True)
@@ -56,7 +59,7 @@ def find_corrections(reader: SentenceReader, spoken: set[int]) -> list[Correctio
 
 def _marker_at(reader: SentenceReader, k: int, spoken: set[int]) -> tuple[str, ...] | None:
     """The marker starting at token ``k``, if one does."""
-    for marker in CORRECTIONS:
+    for marker in _BY_FIRST_WORD.get(reader.word(k) or "", ()):
         span = range(k, k + len(marker))
         if any(j in spoken for j in span) or tuple(reader.word(j) for j in span) != marker:
             continue

@@ -51,6 +51,7 @@ _GIVE_VERBS = frozenset({"give", "hand", "pass", "bring"})
 _BEFORE_THE_OBJECT = MANNER_WORDS | HEDGES | {"please", "kindly", "just", "also", "now", "immediately", "really"}
 """Words that may stand between a verb and its direct object ("bring quickly the groceries to the kitchen")."""
 _OBJECT_PREPOSITIONS = DESTINATION_PREPOSITIONS | {"in", "on"}
+_PATROL_PHRASE_STARTS = frozenset(words[0] for words in PATROL_ADVERB_PHRASES)
 _ARGUMENT_PREPOSITIONS = _OBJECT_PREPOSITIONS | {"about", "of"}
 """Words after which an unknown word stands where an argument would ("tell them about the sale", "the story of
 Pinocchio")."""
@@ -208,7 +209,7 @@ class VerbReader:
         moving = v.base in CHECK_VERBS or self.move in self.lexicon.actions(v.base or "", v.particle, "command")
         adverbs = tuple(k for k in range(max(ctx.part.start, v.index - 1), v.end) if reader.word(k) in PATROL_ADVERBS)
         for k in range(v.index + 1, v.end):
-            for words in PATROL_ADVERB_PHRASES:
+            for words in PATROL_ADVERB_PHRASES if moving and reader.word(k) in _PATROL_PHRASE_STARTS else ():
                 if tuple(reader.word(k + j) for j in range(len(words))) == words:
                     adverbs += tuple(range(k, k + len(words)))
         return adverbs + (v.index,) if adverbs and moving else ()
