@@ -1012,3 +1012,10 @@ def test_a_place_said_by_what_happens_there_is_left_open_and_reported(run_cli, u
     (clause,) = parsed(run_cli, "home", utterance)
     assert len(calls(clause)) == 1 and calls(clause)[0].endswith(", _)")
     assert clause["unused"] == [{"word": said, "kind": "word", "suggestions": [], "reason": WHERE}]
+
+
+def test_do_it_again_in_a_later_recording_repeats_the_previous_one(run_cli):
+    result = run_cli("parse", "Do the same with the toy", "--case", WORLDS / "home.json", "--format", "json",
+                     "--after", "Put the groceries in the cabinets")
+    (clause,) = json.loads("\n".join(result.out))["clauses"]
+    assert calls(clause) == ["put(toy, cabinets)"] and clause["unused"] == []

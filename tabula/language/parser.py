@@ -72,13 +72,18 @@ class Parser:
         """The hints of one utterance: its clauses in order ("" has none); InputError past the length limits.
         ``previous`` is the utterance of the recording before it: a pronoun with no antecedent in ``text`` may
         point into it (docs/language.md, "Pronouns")."""
-        discourse = Discourse(earlier=self.mentions(previous) if previous else ())
+        discourse = Discourse(earlier=self.mentions(previous) if previous else (),
+                              earlier_said=self.commands(previous) if previous else ())
         read = [(reader, spoken, [self._draft(reader, part, n, discourse, spoken) for part in parts])
                 for n, reader, parts, spoken in self._sentences(text, discourse)]
         clauses: list[Clause] = []
         for (reader, spoken, _), drafts in zip(read, take_back(read)):
             clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
         return _patrols_until(Hints(clauses=tuple(clauses)))
+
+    def commands(self, text: str) -> tuple:
+        """The commands ``text`` says, in order: what "do it again" in the next recording repeats."""
+        return tuple(h for clause in self.parse(text).clauses for h in clause.commands)
 
     def mentions(self, text: str) -> tuple[Mention, ...]:
         """The entities ``text`` names outside speech, in order: what a later pronoun may point to."""

@@ -39,14 +39,19 @@ class Discourse:
     """The mentions of the previous recording's utterance: looked at only when this one has no antecedent."""
     said: list = field(default_factory=list)
     """``(sentence, commands)`` of each command verb read so far, in order: what "do the same" repeats."""
+    earlier_said: tuple = ()
+    """The commands of the previous recording's utterance: repeated only when this one has said none yet."""
 
     def said_before(self, sentence: int) -> tuple:
-        """The commands said earlier in ``sentence``, or else those of the last earlier sentence that has any."""
+        """The commands said earlier in ``sentence``, or else those of the last earlier sentence that has any, or
+        else those of the previous recording."""
         here = tuple(h for n, hints in self.said if n == sentence for h in hints)
         if here:
             return here
         before = [n for n, hints in self.said if n < sentence and hints]
-        return tuple(h for n, hints in self.said if before and n == before[-1] for h in hints)
+        if before:
+            return tuple(h for n, hints in self.said if n == before[-1] for h in hints)
+        return self.earlier_said
 
     def add(self, sentence: int, entities: list[EntityMatch], words: list[str | None]) -> None:
         """Record the entities of one sentence; ``words`` are its normalised tokens (plural test)."""
