@@ -1019,3 +1019,13 @@ def test_do_it_again_in_a_later_recording_repeats_the_previous_one(run_cli):
                      "--after", "Put the groceries in the cabinets")
     (clause,) = json.loads("\n".join(result.out))["clauses"]
     assert calls(clause) == ["put(toy, cabinets)"] and clause["unused"] == []
+
+
+@pytest.mark.parametrize("domain, utterance", [
+    ("home", "Go to the bedroom, no wait, go to the kitchen, then do it again"),
+    ("home", "Go to the bedroom. No wait, go to the kitchen. Do it again."),
+    ("office", "Go to the lobby, no wait, go to the kitchen, then do it again"),  # 'wait' is a command there
+])
+def test_do_it_again_never_repeats_what_was_taken_back(run_cli, domain, utterance):
+    clauses = parsed(run_cli, domain, utterance)
+    assert [c for clause in clauses for c in calls(clause)] == ["moveTo(kitchen)", "moveTo(kitchen)"]

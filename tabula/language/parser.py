@@ -20,7 +20,7 @@ from tabula.model.domain import Domain
 from tabula.model.hints import ActionCall, Clause, Hints, Speech, UnusedWord
 from tabula.model.world import World
 from tabula.language.clauses import Part, SentenceReader, Verb
-from tabula.language.corrections import take_back
+from tabula.language.corrections import Correction, find_corrections, take_back
 from tabula.language.entities import EntityIndex, EntityMatch
 from tabula.language.filling import best_filled
 from tabula.language.lexicon import Lexicon
@@ -74,8 +74,10 @@ class Parser:
         point into it (docs/language.md, "Pronouns")."""
         discourse = Discourse(earlier=self.mentions(previous) if previous else (),
                               earlier_said=self.commands(previous) if previous else ())
-        read = [(reader, spoken, [self._draft(reader, part, n, discourse, spoken) for part in parts])
-                for n, reader, parts, spoken in self._sentences(text, discourse)]
+        read = []
+        for n, reader, parts, spoken in self._sentences(text, discourse):
+            markers = find_corrections(reader, spoken)
+            read.append((reader, spoken, [self._draft(reader, part, n, discourse, spoken, markers) for part in parts]))
         clauses: list[Clause] = []
         for (reader, spoken, _), drafts in zip(read, take_back(read)):
             clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
@@ -106,8 +108,10 @@ class Parser:
 
     # ------------------------------------------------------------ drafts
 
-    def _draft(self, reader: SentenceReader, part: Part, sentence: int, discourse: Discourse, spoken: set[int]) -> Draft:
-        """The draft of one clause: its readings (command) or trigger (event)."""
+    def _draft(self, reader: SentenceReader, part: Part, sentence: int, discourse: Discourse, spoken: set[int],
+               markers: Sequence[Correction] = ()) -> Draft:
+        """The draft of one clause: its readings (command) or trigger (event). What "do the same" may repeat leaves
+        out what a correction took back (:mod:`.corrections` takes it out of the clauses afterwards)."""
         text = part.text(reader.text, reader.tokens)
         if part.kind == "event":
             return self._event(reader, part, text, spoken)
@@ -118,11 +122,16 @@ class Parser:
             span = tuple(entities[bisect_right(starts, verb.index):bisect_left(starts, verb.end)])
             pronouns = Pronouns(discourse, sentence, [(k, reader.word(k)) for k in range(verb.index + 1, verb.end)
                                                       if reader.word(k) in PRONOUN_AGREEMENT and k not in spoken])
+            for marker in markers:  # the corrections said before this verb, each once
+                if marker.start < verb.index and (sentence, marker.start) not in discourse.corrected:
+                    discourse.take_back_last()
+                    discourse.corrected.add((sentence, marker.start))
             reading = self._verbs.read(VerbContext(reader, part, verb, span, pronouns, discourse.last_calls,
                                                    discourse.said_before(sentence)))
             if reading.commands:
                 discourse.last_calls = reading.commands[-1].alternatives
-            discourse.said.append((sentence, reading.commands))
+            inside = any(m.start <= verb.index < m.end for m in markers)  # "no *wait*": a correction's own word
+            discourse.said.append((sentence, () if inside else reading.commands))
             readings.append(reading)
         used = frozenset(e for r in readings for e in r.used)
         avoided, taken, read = negated_paths(reader, entities, self._place, used)

@@ -41,6 +41,15 @@ class Discourse:
     """``(sentence, commands)`` of each command verb read so far, in order: what "do the same" repeats."""
     earlier_said: tuple = ()
     """The commands of the previous recording's utterance: repeated only when this one has said none yet."""
+    corrected: set = field(default_factory=set)
+    """``(sentence, token)`` of the corrections already applied to :attr:`said`."""
+
+    def take_back_last(self) -> None:
+        """The last commands said are taken back (a correction follows them): "do the same" will not repeat them."""
+        for n in range(len(self.said) - 1, -1, -1):
+            if self.said[n][1]:
+                self.said[n] = (self.said[n][0], ())
+                return
 
     def said_before(self, sentence: int) -> tuple:
         """The commands said earlier in ``sentence``, or else those of the last earlier sentence that has any, or
