@@ -72,11 +72,12 @@ def _marker_at(reader: SentenceReader, k: int, spoken: set[int]) -> tuple[str, .
     return None
 
 
-def take_back(sentences: Sequence[tuple[SentenceReader, set[int], list[Draft]]]) -> list[list[Draft]]:
-    """Each sentence's drafts with the command said before each correction taken back (see the module)."""
+def take_back(sentences: Sequence[tuple[SentenceReader, Sequence[Correction], list[Draft]]]) -> list[list[Draft]]:
+    """Each sentence's drafts (with its corrections, :func:`find_corrections`) with the command said before each
+    correction taken back (see the module)."""
     out = [list(drafts) for _, _, drafts in sentences]
-    for n, (reader, spoken, _) in enumerate(sentences):
-        for correction in find_corrections(reader, spoken):
+    for n, (_, corrections, _) in enumerate(sentences):
+        for correction in corrections:
             _cover(out[n], correction)
             target = _said_before(sentences, out, n, correction.start)
             if target is not None:

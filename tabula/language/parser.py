@@ -74,12 +74,13 @@ class Parser:
         point into it (docs/language.md, "Pronouns")."""
         discourse = Discourse(earlier=self.mentions(previous) if previous else (),
                               earlier_said=self.commands(previous) if previous else ())
-        read = []
+        read, speech = [], []  # per sentence: (reader, corrections, drafts), and its speech tokens
         for n, reader, parts, spoken in self._sentences(text, discourse):
             markers = find_corrections(reader, spoken)
-            read.append((reader, spoken, [self._draft(reader, part, n, discourse, spoken, markers) for part in parts]))
+            read.append((reader, markers, [self._draft(reader, part, n, discourse, spoken, markers) for part in parts]))
+            speech.append(spoken)
         clauses: list[Clause] = []
-        for (reader, spoken, _), drafts in zip(read, take_back(read)):
+        for (reader, _, _), spoken, drafts in zip(read, speech, take_back(read)):
             clauses.extend(self._clause(reader, d, spoken) for d in order_constraints(drafts, self._place))
         return _patrols_until(Hints(clauses=tuple(clauses)))
 
