@@ -1,7 +1,7 @@
 """One sentence -> command and event clauses, each with its verbs, particles and speech.
 
-* An event clause opens with *when, whenever, every time, each time, if, once, as soon as, after, before, until, unless*
-  (followed, before any comma, by a verb) and runs over its subject and verb to a comma, *then*,
+* An event clause opens with *when, whenever, every time, each time, if, once, as soon as, after, before, until,
+  unless* (followed, before any comma, by a verb) and runs over its subject and verb to a comma, *then*,
   *please*, another opener, or the first command verb in its base form ("when I arrive | bring in
   the groceries"). When its verb is a speech verb ("if they say yes") it ends where the speech ends.
 * The rest are command clauses. Their verbs head commands; a verb that names no action heads one

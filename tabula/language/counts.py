@@ -13,8 +13,8 @@ from typing import Protocol
 
 from tabula.language.words import COUNT_NOUNS, COUNT_WORDS, MANNER_WORDS, NUMBERS
 
-__all__ = ["Count", "count_at", "count_start", "find_count", "number", "schedule_at", "find_schedules", "SCHEDULE_UNITS",
-           "time_at", "find_times"]
+__all__ = ["Count", "count_at", "count_start", "find_count", "number", "schedule_at", "find_schedules",
+           "SCHEDULE_UNITS", "time_at", "find_times"]
 
 SCHEDULE_UNITS = frozenset({"second", "seconds", "minute", "minutes", "hour", "hours", "day", "days", "week", "weeks",
                             "morning", "mornings", "evening", "evenings", "night", "nights"})

@@ -66,9 +66,8 @@ class Lexicon:
         self._wn: VerbTable | None = None
         self._by_synset: dict[int, tuple[str, ...]] | None = None
         self._by_lemma = _lemma_index(domain)
-        self._cache: dict[tuple, tuple[str, ...]] = {}
-        self._broad: set[tuple] = set()
-        """Keys of :attr:`_cache` matched only through a hypernym (level 1)."""
+        self._cache: dict[tuple, tuple[tuple[str, ...], int | None]] = {}
+        """(verb, particle, kind) -> the actions it names and the level they matched at."""
 
     # ------------------------------------------------------------ WordNet access
 
@@ -117,19 +116,19 @@ class Lexicon:
 
     def actions(self, verb: str, particle: str | None = None, kind: Kind = "command") -> tuple[str, ...]:
         """Names of the actions of ``kind`` the verb (with its particle) names, in domain order."""
-        key = (verb, particle, kind)
-        if key not in self._cache:
-            found, level = self._match(verb, particle, kind)
-            self._cache[key] = found
-            if level == 1:
-                self._broad.add(key)
-        return self._cache[key]
+        return self._matched(verb, particle, kind)[0]
 
     def broadened(self, verb: str, particle: str | None = None, kind: Kind = "command") -> bool:
         """True when the verb names its actions only through a broader sense (a WordNet hypernym, level 1): a
         guess at what was meant, which the parser reports ("disturb" -> a move)."""
-        self.actions(verb, particle, kind)
-        return (verb, particle, kind) in self._broad
+        return self._matched(verb, particle, kind)[1] == 1
+
+    def _matched(self, verb: str, particle: str | None, kind: Kind) -> tuple[tuple[str, ...], int | None]:
+        """:meth:`_match`, cached."""
+        key = (verb, particle, kind)
+        if key not in self._cache:
+            self._cache[key] = self._match(verb, particle, kind)
+        return self._cache[key]
 
     def _match(self, verb: str, particle: str | None, kind: Kind) -> tuple[tuple[str, ...], int | None]:
         """The actions of the first level that matches any (phrase before bare verb), and that level."""

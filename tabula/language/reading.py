@@ -39,10 +39,10 @@ from tabula.language.roles import RoleReading, Roles, speech_actions
 from tabula.language.spans import DETERMINERS, SpanEntity, lead_index, span_roles
 from tabula.language.tokens import span_text
 from tabula.language.words import (
-    ADDRESSEES, ASPECT_VERBS, AVOID_PHRASES, CHECK_VERBS, CLOSED_WORDS, DELIVERY_VERBS, DESTINATION_PREPOSITIONS, EDGE_WORDS,
-    ESCORT_VERBS, GREETINGS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS, MAX_REPEAT, NARRATIVE_DELIVERY_VERBS,
-    NEGATION_CANCELLERS, NEGATION_GAP, PATROL_ADVERBS, PATROL_PHRASES, PATROL_VERBS, PRONOUN_AGREEMENT, SAY_VERBS,
-    PATROL_ADVERB_PHRASES, SERIAL_VERBS,
+    ADDRESSEES, ASPECT_VERBS, AVOID_PHRASES, CHECK_VERBS, CLOSED_WORDS, DELIVERY_VERBS, DESTINATION_PREPOSITIONS,
+    EDGE_WORDS, ESCORT_VERBS, GREETINGS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS, MAX_REPEAT,
+    NARRATIVE_DELIVERY_VERBS, NEGATION_CANCELLERS, NEGATION_GAP, PATROL_ADVERB_PHRASES, PATROL_ADVERBS, PATROL_PHRASES,
+    PATROL_VERBS, PRONOUN_AGREEMENT, SAY_VERBS, SERIAL_VERBS,
 )
 
 __all__ = ["Reading", "VerbContext", "VerbReader"]
@@ -134,8 +134,9 @@ class VerbReader:
         """The reading of one command verb."""
         if ctx.verb.base == "do" and ctx.reader.repeat_length(ctx.verb.index):
             return self._repeat(ctx)
-        if ctx.reader.word(ctx.verb.index) in SERIAL_VERBS and any(v.index == ctx.verb.index + 1 for v in ctx.part.verbs):
-            return Reading(tokens=ctx.verb_tokens, text=ctx.text_from(ctx.verb.index))  # "go get": the next verb says it
+        if ctx.reader.word(ctx.verb.index) in SERIAL_VERBS and any(v.index == ctx.verb.index + 1
+                                                                   for v in ctx.part.verbs):
+            return Reading(tokens=ctx.verb_tokens, text=ctx.text_from(ctx.verb.index))  # "go get": the next verb
         roles = span_roles(ctx.reader, ctx.entities, ctx.verb.index)
         args = [s.entity for s in roles if s.role == "argument"]
         joined = [s for s in roles if s.role in ("and", "or")]
@@ -274,9 +275,11 @@ class VerbReader:
         """The verb's direct objects: entities right after it (or after each other), or a resolved pronoun."""
         out: list[EntityMatch] = []
         last = ctx.last_verb_token
-        numbers = frozenset(w for k in range(last + 1, ctx.verb.end) if (w := ctx.reader.word(k)) and number(w) is not None)
+        numbers = frozenset(w for k in range(last + 1, ctx.verb.end)
+                            if (w := ctx.reader.word(k)) and number(w) is not None)
         for e in args:  # a number of things ("bring 3 groceries") is reported, and passed over here
-            if lead_index(ctx.reader, e.start, ctx.verb.index, _BEFORE_THE_OBJECT | numbers if not out else frozenset()) != last:
+            skip = _BEFORE_THE_OBJECT | numbers if not out else frozenset()
+            if lead_index(ctx.reader, e.start, ctx.verb.index, skip) != last:
                 break
             out.append(e)
             last = e.end - 1
@@ -534,8 +537,8 @@ class VerbReader:
         verb's recipient, :meth:`_after_recipient`)."""
         reader, entity_starts = ctx.reader, {e.start for e in ctx.entities}
         spoken = ctx.verb.speech
-        starts = [self._after_recipient(ctx, ctx.last_verb_token + 1)] + [k + 1 for k in range(ctx.verb.index + 1, ctx.verb.end)
-                                             if reader.word(k) in _ARGUMENT_PREPOSITIONS]
+        after = [k + 1 for k in range(ctx.verb.index + 1, ctx.verb.end) if reader.word(k) in _ARGUMENT_PREPOSITIONS]
+        starts = [self._after_recipient(ctx, ctx.last_verb_token + 1)] + after
         found = []
         for s in starts:
             k = s

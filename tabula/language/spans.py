@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Literal, Protocol, Sequence
 
 from tabula.language.entities import EntityMatch
-from tabula.language.words import RELATIONS
+from tabula.language.words import COPULAS, RELATIONS
 
 __all__ = ["Role", "SpanEntity", "DETERMINERS", "span_roles", "lead_index"]
 
@@ -70,16 +70,11 @@ def _text(reader: _Reader, i: int) -> str | None:
     return reader.word(i)
 
 
-REMARK_COPULAS = frozenset({"is", "are", "was", "were", "isn't", "aren't", "wasn't", "weren't", "'s"})
-"""A copula right after an entity said after a comma makes it the subject of a remark ("..., the person is
-sleeping"), not one more item."""
-
-
 def remark_end(reader: _Reader, e: EntityMatch, floor: int) -> int | None:
     """Where the remark an entity opens ends (the next punctuation or the end), if it opens one: said after a comma
     (determiners between), a copula after it."""
     i = lead_index(reader, e.start, floor)
-    if not (i >= floor and _text(reader, i) == "," and reader.word(e.end) in REMARK_COPULAS):
+    if not (i >= floor and _text(reader, i) == "," and reader.word(e.end) in COPULAS):
         return None
     k = e.end
     while k < len(reader.tokens) and reader.word(k) is not None:

@@ -23,7 +23,7 @@ from tabula.language.clauses import Part, SentenceReader
 from tabula.language.counts import find_schedules, find_times, number
 from tabula.language.spans import DETERMINERS
 from tabula.language.words import (ASPECT_VERBS, CLOSED_WORDS, HEDGES, LOCATIVE_PREPOSITIONS, MANNER_WORDS,
-                                   PRO_SPEECH, SUBJECTS)
+                                   COPULAS, PRO_SPEECH, SUBJECTS)
 
 __all__ = ["Suggester", "unused_words", "MAX_SUGGESTIONS"]
 
@@ -51,8 +51,6 @@ _ALL = frozenset({"every", "each", "all"})
 _QUANTIFIED = frozenset({"room", "rooms", "place", "places", "area", "areas", "spot", "spots", "thing", "things",
                          "item", "items", "object", "objects"})
 """Category nouns a quantifier before them makes "all of them" ("every room", "all the things")."""
-_COPULAS = frozenset({"is", "are", "was", "were", "be", "been", "being", "'s", "it's", "that's"})
-"""Words after which an unknown word is a remark ("it is dangerous"), not a thing named."""
 _SAID_OF = {**{w: _MANNER for w in MANNER_WORDS}, **{w: _HEDGE for w in HEDGES}}
 """Why a manner word or a hedge is reported (each a word of its own, never a name's suggestion)."""
 
@@ -126,7 +124,7 @@ def _kind(reader: SentenceReader, run: list[int], entity_starts: set[int], movin
     k = run[0] - 1
     while reader.word(k) in DETERMINERS:
         k -= 1
-    if reader.word(k) in _COPULAS or all(reader.word(j) in PRO_SPEECH for j in run):  # "it is dangerous": a
+    if reader.word(k) in COPULAS or all(reader.word(j) in PRO_SPEECH for j in run):  # "it is dangerous": a
         return ["word"] * len(run)  # remark, not a thing named; "tell you otherwise": no thing either
     last = "place" if reader.word(k) in LOCATIVE_PREPOSITIONS or k in moving else "object"
     return ["word"] * (len(run) - 1) + [last]
@@ -186,7 +184,8 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
             continue  # inside quoted speech, a schedule, a name, or already reported
         found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=_TIME)))
         skip = skip | set(range(i, stop))
-    for i, stop in _where_clauses(reader, part.start, part.end):
+    entity_starts = {e.start for e in reader.entities}
+    for i, stop in _where_clauses(reader, part.start, part.end, entity_starts):
         if not skip & set(range(i, stop)):
             found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=_WHERE)))
             skip = skip | set(range(i, stop))
@@ -195,7 +194,6 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
             reason = _ORDINAL if reader.word(i) in _ORDINALS else _EVERY
             found.append((i, UnusedWord(word=_as_said(reader, i, stop), kind="word", reason=reason)))
             skip = skip | set(range(i, stop))
-    entity_starts = {e.start for e in reader.entities}
     loose = []
     for k in range(part.start, part.end):
         if k in skip:
@@ -223,14 +221,14 @@ def unused_words(reader: SentenceReader, part: Part, covered: set[int], heads: d
     return tuple(_with_suggestions(w, suggest) for _, w in sorted(found, key=lambda f: f[0]))
 
 
-def _where_clauses(reader: SentenceReader, start: int, end: int) -> list[tuple[int, int]]:
+def _where_clauses(reader: SentenceReader, start: int, end: int, entity_starts: set[int]) -> list[tuple[int, int]]:
     """Token ranges of "where <subject> <verb>" ("put the toys where they belong", "... where they go"): a place
     said by what happens there."""
     found = []
     for k in range(start, end - 2):
         if reader.word(k) == "where" and reader.word(k + 1) in SUBJECTS and reader.word(k + 2) is not None:
             stop = k + 3
-            while stop < end and reader.word(stop) is not None and stop not in {e.start for e in reader.entities}:
+            while stop < end and reader.word(stop) is not None and stop not in entity_starts:
                 stop += 1
             found.append((k, stop))
     return found

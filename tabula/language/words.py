@@ -112,6 +112,11 @@ GIVING_VERBS = frozenset({"give", "hand", "pass"})
 """Verbs the argument roles read as deliveries to a person though no action lists them ("give the person the
 groceries")."""
 
+COPULAS = frozenset({"is", "are", "was", "were", "be", "been", "being", "'s", "it's", "that's", "isn't", "aren't",
+                     "wasn't", "weren't"})
+"""Copulas: an unknown word after one is a remark ("it is dangerous"), and so is an entity said after a comma with
+one after it ("..., the person is sleeping")."""
+
 SUBJECTS = frozenset({"they", "he", "she", "it", "we", "i"})
 """Subject pronouns: a verb right after one, inside a command, is no command ("put the toys where they go")."""
 

@@ -5,8 +5,8 @@ The word opening an event clause (``Clause.opener``) decides:
 
 * ``when``, ``if``, ``once``, ``as soon as``, ``after`` (or no opener): the recording starts when the event
   happens, heard at the state it hangs from;
-* ``whenever`` (or ``every time``, ``each time``): the same, and the event is heard again and again: a branch listens at every state of the
-  main program; the main recording waits for it again each time it is done;
+* ``whenever`` (or ``every time``, ``each time``): the same, and the event is heard again and again: a branch
+  listens at every state of the main program; the main recording waits for it again each time it is done;
 * ``until``: the event ends the recording's behaviour: at each of its visits, the event leads to a stop;
 * ``unless``: read as ``until`` — the robot does what the recording says and stops when the event happens
   (a program cannot wait for an event *not* to happen); a note says so;
