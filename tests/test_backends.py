@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import sys
+import time
 
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
@@ -339,7 +340,14 @@ def test_the_bound_loop_logs_each_solve_at_debug_level(name, caplog):
     with caplog.at_level("DEBUG", logger="tabula.synthesis.bounded.driver"):
         get_backend(name).solve(_t1())
     assert any(r.getMessage().startswith(f"{name}: N=") for r in caplog.records)
+    assert any(r.getMessage() == f"{name}: the tie-break is certified by the exact search's bounds"
+               for r in caplog.records)
+    assert not any(r.getMessage().startswith(f"{name}: lex") for r in caplog.records)
+    caplog.clear()
+    with caplog.at_level("DEBUG", logger="tabula.synthesis.bounded.driver"):
+        get_backend(name, exact_bound=False).solve(_t1())
     assert any(r.getMessage().startswith(f"{name}: lex") for r in caplog.records)
+    assert not any("certified" in r.getMessage() for r in caplog.records)
 
 
 # ---------------------------------------------------------------- generated problems
@@ -604,15 +612,84 @@ def test_the_next_probe_steps_down_then_bisects(floor, value, step, probe):
 
 @pytest.mark.parametrize("example", [e for e in reference_examples() if e.id.startswith(("T1_", "T29", "T21"))],
                          ids=lambda e: e.id)
-def test_z3s_maxsat_fallback_gives_astars_trace(example, monkeypatch):
-    """With no time for the probes (and no floors, which a first answer may meet without a probe), the
-    minimisations go to Z3's MaxSAT engine in its child process."""
+def test_z3s_maxsat_engine_races_the_probes_to_astars_trace(example, monkeypatch):
+    """With the race started at once (and no floors, which a first answer may meet without a probe), Z3's MaxSAT
+    engine runs in its child process beside the probes; whichever proves first, the answer is A*'s."""
     import tabula.synthesis.backends.z3 as z3_backend
 
-    monkeypatch.setattr(z3_backend, "PROBE_SHARE", 0.0)
-    calls = []
-    original = z3_backend.optimize
-    monkeypatch.setattr(z3_backend, "optimize", lambda *a, **k: calls.append(1) or original(*a, **k))
+    monkeypatch.setattr(z3_backend, "RACE_AFTER", 0.0)
+    started = []
+    original = z3_backend.Child
+    monkeypatch.setattr(z3_backend, "Child", lambda *a, **k: started.append(1) or original(*a, **k))
     ref = AStarBackend().solve(example.problem)
     result = get_backend("z3", exact_bound=False).solve(example.problem)
-    assert calls and result.status is Status.optimal and (result.trace, result.cost) == (ref.trace, ref.cost)
+    assert started and result.status is Status.optimal and (result.trace, result.cost) == (ref.trace, ref.cost)
+
+
+def _pigeons(holes: int):
+    """A solver over ``holes + 1`` pigeons in ``holes`` holes: unsatisfiable, and far too hard to refute in time."""
+    import z3
+
+    solver = z3.SimpleSolver()
+    p = [[z3.Bool(f"pigeon{i}_{j}") for j in range(holes)] for i in range(holes + 1)]
+    for row in p:
+        solver.add(z3.Or(row))
+    for j in range(holes):
+        for i in range(holes + 1):
+            for k in range(i + 1, holes + 1):
+                solver.add(z3.Or(z3.Not(p[i][j]), z3.Not(p[k][j])))
+    return solver
+
+
+def test_the_maxsat_engines_proof_interrupts_the_probe_under_way(monkeypatch):
+    """Every probe made hopeless (a pigeonhole refutation in its place): the MaxSAT engine's proof interrupts the
+    one under way, and its optimum is the answer, A*'s trace."""
+    import z3
+
+    import tabula.synthesis.backends.z3 as z3_backend
+
+    example = next(e for e in reference_examples() if e.id.startswith("T1_"))
+    monkeypatch.setattr(z3_backend, "RACE_AFTER", 0.0)
+    hard = _pigeons(12)
+    answers = []
+    original = z3_backend._check
+
+    def check(solver, seconds, *assumptions):
+        if assumptions and str(assumptions[0]).startswith("probe"):
+            answer = original(hard, seconds)
+            answers.append((answer, hard.reason_unknown()))
+            return answer
+        return original(solver, seconds, *assumptions)
+
+    monkeypatch.setattr(z3_backend, "_check", check)
+    ref = AStarBackend().solve(example.problem)
+    result = get_backend("z3", exact_bound=False, time_limit=30).solve(example.problem)
+    assert result.status is Status.optimal and (result.trace, result.cost) == (ref.trace, ref.cost)
+    assert answers and all(a == z3.unknown and why == "canceled" for a, why in answers)
+
+
+@pytest.mark.parametrize("example", [e for e in reference_examples() if e.id.startswith(("T1_", "T21", "T29"))],
+                         ids=lambda e: e.id)
+def test_z3_minimises_alike_from_a_hint_checked_or_from_the_trace_it_describes(example):
+    """Z3 takes a hint as its first model after a check under the hint's literals, or, given the admissible trace
+    they describe, that trace unchecked: the optimum at the bound is the same, A*'s."""
+    from tabula.synthesis.backends.z3 import Z3Backend
+    from tabula.synthesis.bounded.decode import Solution
+    from tabula.synthesis.search.beam import first_answer
+    from tabula.synthesis.search.tables import Tables
+
+    problem = example.problem
+    cost, built = first_answer(Tables(problem), time.perf_counter() + 10, width=16)
+    trace = Solution(built.indices, built.trace, cost, len(built.indices), built.prefix, built.close, built.rejoin)
+    analysis = analyse(problem)
+    N = max(analysis.initial_bound(), len(trace.prefix))
+    found = []
+    for solution in (None, trace):
+        run = Z3Backend().new_run(problem, analysis, N, False)
+        run.hint(trace.literals(run.encoding), solution)
+        status, best = run.minimize(run.encoding.objective(), 20)
+        assert status is Status.optimal
+        assert evaluate(problem, best.trace).admissible
+        found.append((best.cost, best.length))
+    ref = AStarBackend().solve(problem)
+    assert found[0] == found[1] == (ref.cost.total, len(ref.trace.actions))  # these optima fit their first bound

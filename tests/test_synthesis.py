@@ -22,6 +22,9 @@ from tabula.model.load import load_domain
 from tabula.sketch import waypoints_from_regions
 from tabula.synthesis import Status, build_problem, evaluate, get_backend, solve
 from tabula.synthesis.backends.astar import AStarBackend
+from tabula.synthesis.search.bounds import Bounds
+from tabula.synthesis.search.certificate import is_least
+from tabula.synthesis.search.tables import Tables
 
 HOME = load_domain("home")
 
@@ -348,6 +351,38 @@ def test_astar_matches_brute_force_on_generated_problems(p):
         if len(result.trace.actions) <= bound:
             assert (result.cost.total, len(result.trace.actions)) == best[:2]
             assert tuple(p.by_action[a].index for a in result.trace.actions) == best[2]
+
+
+def optimal_traces(p, cost: int, length: int) -> list[tuple[int, ...]]:
+    """Every admissible trace of ``length`` actions that costs ``cost``, as candidate indices (brute force)."""
+    found = []
+    for seq in itertools.product(p.candidates, repeat=length):
+        if not seq[0].is_move:
+            continue
+        for trace in _trace_variants(p, tuple(g.action for g in seq)):
+            report = evaluate(p, trace)
+            if report.admissible and report.cost.total == cost:
+                found.append(tuple(g.index for g in seq))
+    return found
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(small_problems())
+def test_the_tie_break_certificate_accepts_no_optimum_but_the_least(p):
+    """Of all the traces of the optimal cost and length (brute force), the bounds' certificate
+    (``search/certificate.py``) may accept only the smallest in candidate order."""
+    result = AStarBackend(time_limit=20).solve(p)
+    if result.status is not Status.optimal or len(result.trace.actions) > 4:
+        return
+    cost, length = result.cost.total, len(result.trace.actions)
+    tables = Tables(p)
+    bounds = Bounds(tables)
+    ties = optimal_traces(p, cost, length)
+    least = min(ties)
+    assert least == tuple(p.by_action[a].index for a in result.trace.actions)
+    for trace in ties:
+        if is_least(tables, bounds, trace, cost, length):
+            assert trace == least
 
 
 def test_exhausted_search_names_the_requirement_it_could_not_meet():

@@ -204,7 +204,7 @@ class CpSatRun:
             return Status.feasible, decode(self.encoding, self.value)
         return status, None
 
-    def hint(self, lits) -> None:
+    def hint(self, lits, solution=None) -> None:
         self.sink.hint(lits)
 
     def model_text(self) -> str:

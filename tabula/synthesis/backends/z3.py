@@ -12,11 +12,12 @@ under its own literals as assumptions (propagation only) and becomes the incumbe
 asks for a model with a smaller objective, the bound held by a fresh assumption, stepping down by 1,
 2, 4, ... and bisecting once a probe is refused. With the exact search's lower bound asserted, a
 first answer at the optimum is proved with one refused probe. Measured on the reference suite this
-is several times faster than Z3's MaxSAT engine (``Optimize``, MaxRes); MaxRes takes over only when
-the probes have not settled the objective within :data:`PROBE_SHARE` of the time (it proves lower
+is several times faster than Z3's MaxSAT engine (``Optimize``, MaxRes); MaxRes joins only when
+the probes have not settled the objective within :data:`RACE_AFTER` seconds (it proves lower
 bounds on heavily weighted sums far faster), in a child process, since it can ignore its timeout and
-interrupts (:mod:`.z3_child`). The tie-breaking phase asks the same solver for a lexicographically
-smaller trace until it answers ``unsat``. Every check runs under Z3's own timeout with a watchdog
+interrupts (:mod:`.z3_child`), and races the probes (:class:`_Rival`). The tie-breaking phase asks the
+same solver for a lexicographically smaller trace, where the tie-break certificate leaves one possible,
+until it answers ``unsat``. Every check runs under Z3's own timeout with a watchdog
 that interrupts the context past it.
 
 Variables are plain numbered symbols (``x1``, ``x2``, ...) declared through the pool, and a model's
@@ -29,6 +30,7 @@ optimal trace anyway.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
 
@@ -37,7 +39,7 @@ from z3 import z3core
 
 from tabula.errors import InputError
 from tabula.synthesis.backends.smtlib import SmtLibSink
-from tabula.synthesis.backends.z3_child import optimize
+from tabula.synthesis.backends.z3_child import Child
 from tabula.synthesis.bounded.analysis import Analysis
 from tabula.synthesis.bounded.decode import Solution, decode
 from tabula.synthesis.bounded.driver import BoundedBackend
@@ -55,16 +57,14 @@ MAXSAT_LEAST = 1.0
 """Seconds the MaxSAT engine must have left to be started at all (measured: a child with half a second to go never
 answered on the ladder, and cost its start-up and grace period past the limit)."""
 
-PROBE_SHARE = 0.25
-"""The share of a minimisation's time the probes get before Z3's MaxSAT engine takes over (measured: the probes
-settle every reference recording and most rungs in a fraction of it; on a sum of penalties of 1000 a refusal
-just below the optimum ran past 17 s where MaxRes proves it)."""
-
-
-PROBE_GAP = 2
-"""Open values (best value minus proved bound) up to which the probes go on past their share of the time: one or
-two probes settle them (measured on the ladder: r8 c2 had its cost proved and one length probe left when the share
-ran out, and the MaxSAT engine did not finish in the 7.5 s left)."""
+RACE_AFTER = 1.0
+"""Seconds of probing after which Z3's MaxSAT engine joins, in a child process on the other core, and races the
+probes to the optimum (when at least :data:`MAXSAT_LEAST` seconds are left); the probes never stop for it.
+Measured on the ladder (10 s a rung): before, the probes stopped at a quarter of the time and MaxRes started over
+alone, and did not answer on r8 c2 and r8 c3, which the probes prove in 4-8 s; now the engine starts on 12 rungs
+and proves none first. It is there for sums of large penalties: with penalties of 1000 a refusal just below the
+optimum ran past 17 s where MaxRes proves the optimum in about 3 s. On the reference suite no minimisation takes a
+second, so the child is never started there."""
 
 
 def _next_probe(floor: int, value: int, step: int) -> int:
@@ -117,6 +117,58 @@ def _one_assertion(decls: list[str], body: list[str]) -> str:
     return "\n".join(decls) + "\n(assert (and " + " ".join(parts) + "))"
 
 
+class _Rival:
+    """Z3's MaxSAT engine (MaxRes: core-guided, strong at proving lower bounds on heavily weighted sums) over the
+    whole objective in a forked child (:class:`.z3_child.Child`: ``Optimize.check`` can ignore its timeout and
+    interrupts), racing the probes: once it has a proof, the probe under way is interrupted."""
+
+    def __init__(self, child: Child, ctx: z3.Context) -> None:
+        self.child = child
+        self.ctx = ctx
+        self.answer: tuple[str, bytes | None] | None = None
+        self._lock = threading.Lock()
+        self._checking = False
+        self._done = threading.Event()
+        self._watcher = threading.Thread(target=self._watch, daemon=True)
+        self._watcher.start()
+
+    def _watch(self) -> None:
+        answer = self.child.wait()
+        with self._lock:
+            self.answer = answer
+        if answer[0] not in ("sat", "unsat"):
+            return
+        while not self._done.is_set():  # a proof: interrupt the probe under way, and any that starts before stop()
+            with self._lock:
+                if self._checking:
+                    self.ctx.interrupt()
+            self._done.wait(0.02)
+
+    @contextlib.contextmanager
+    def checking(self):
+        """Marks a probe's check as under way (the one a proof interrupts)."""
+        with self._lock:
+            self._checking = True
+        try:
+            yield
+        finally:
+            with self._lock:
+                self._checking = False
+
+    def proof(self) -> tuple[str, bytes | None] | None:
+        """The child's answer once it proved one: ``("sat", values)`` (optimal) or ``("unsat", None)``."""
+        with self._lock:
+            answer = self.answer
+        return answer if answer is not None and answer[0] in ("sat", "unsat") else None
+
+    def stop(self) -> tuple[str, bytes | None] | None:
+        """End the race (the child killed if it still runs); its answer, if it gave one."""
+        self._done.set()
+        self.child.kill()
+        self._watcher.join()
+        return self.answer
+
+
 class Z3Run:
     """One Z3 model of one problem at one bound, kept as SMT-LIB text that each solve parses (a
     :class:`~tabula.synthesis.bounded.driver.SolverRun`)."""
@@ -136,8 +188,11 @@ class Z3Run:
         self.solver: z3.Solver | None = None
         self.sent = (0, 0)  # declarations and assertions the incremental solver has
         self.hints: list[int] = []
+        self.hinted: Solution | None = None
+        """The admissible trace the hints describe, if the driver gave it: the first model of :meth:`minimize`."""
         self.objective_bound: int | None = None
         self.probes = 0
+        self._rival: _Rival | None = None
         self._bool_sort: z3.BoolSortRef | None = None
         self._bools: dict[int, z3.BoolRef] = {}
         """``_bools[var]``: the Z3 constant of variable ``var``, made once (making one per lookup cost more
@@ -147,39 +202,64 @@ class Z3Run:
         """Minimise the objective level by level on the incremental solver: a first model (the hint, when
         it is one), then for each level "anything cheaper?" probes, each a bound on the level under a
         fresh assumption (:meth:`_level`); a level's optimum is held, by assumption, while the next ones
-        are minimised."""
+        are minimised. From :data:`RACE_AFTER` seconds on, Z3's MaxSAT engine races the probes (:class:`_Rival`)."""
         deadline = time.perf_counter() + seconds
         self.objective_bound = None
-        status, best = self._hinted(seconds)
-        if status is not Status.feasible:
-            return status, None
-        # the probes' share of the time, or all of it when what would be left is too short for the MaxSAT engine
-        hybrid = (1 - PROBE_SHARE) * seconds >= MAXSAT_LEAST
-        probing = time.perf_counter() + PROBE_SHARE * seconds if hybrid else deadline
+        known = self.hinted
+        if known is not None:
+            best = known
+        else:
+            status, best = self._hinted(seconds)
+            if status is not Status.feasible:
+                return status, None
+        race = time.perf_counter() + RACE_AFTER
+        if deadline - race < MAXSAT_LEAST:
+            race = None  # too little time for the MaxSAT engine: the probes alone
         held: list = []  # assumptions holding the levels minimised so far at their optimum
         floored = True  # every level so far ended at its floor: the next floor holds
-        for n, (terms, floor) in enumerate(zip(objective.levels, objective.floors)):
-            offset, norm = normalize(terms)
-            proved, value, best = self._level(norm, offset, floor if floored else None, best, held, probing, deadline)
-            floored = floored and floor is not None and value == floor
-            if n == 0:
-                self.objective_bound = proved
-            if proved < value:  # the probes ran out of their share of the time (or of all of it)
-                return self._core_guided(objective, best, deadline)
-            held.append(self._bound(norm, value - offset))
-        return Status.optimal, best
+        try:
+            for n, (terms, floor) in enumerate(zip(objective.levels, objective.floors)):
+                offset, norm = normalize(terms)
+                start = self._known_value(terms, best) if best is known else None
+                proved, value, best = self._level(norm, offset, floor if floored else None, best, held,
+                                                  objective, race, deadline, start)
+                floored = floored and floor is not None and value == floor
+                if n == 0:
+                    self.objective_bound = proved
+                if proved < value:  # out of time, or the MaxSAT engine proved the optimum first
+                    return self._rival_answer(best)
+                held.append(self._bound(norm, value - offset))
+            return Status.optimal, best
+        finally:
+            if self._rival is not None:
+                self._rival.stop()
+                self._rival = None
 
-    def _core_guided(self, objective: Objective, best: Solution, deadline: float) -> tuple[Status, Solution | None]:
-        """The rest of the time to Z3's MaxSAT engine (MaxRes: core-guided, strong at proving lower bounds on
-        heavily weighted sums, where the probes were measured slow), over the weighted sum of the levels with the
-        best trace so far as initial values, in a child process killed if it overruns (:mod:`.z3_child`)."""
-        seconds = deadline - time.perf_counter()
-        if seconds < MAXSAT_LEAST:
-            return Status.feasible, best
+    def _known_value(self, terms, best: Solution) -> int | None:
+        """A level's value for the driver's admissible trace: its real cost or length (None for other levels)."""
+        enc = self.encoding
+        if tuple(terms) == tuple(enc.cost_terms):
+            return best.cost
+        if tuple(terms) == tuple(enc.length_terms):
+            return best.length
+        return None
+
+    def _start_rival(self, objective: Objective, best: Solution, deadline: float) -> None:
+        """Start the MaxSAT engine over the weighted sum of the levels with the rest of the time, from the best
+        trace so far (its initial values)."""
         names = self.sink.symbols
         hints = [(names[abs(lit)], lit > 0) for lit in dict.fromkeys(best.literals(self.encoding)) if abs(lit) > 1]
-        answer, values = optimize(self.sink.text() + self._soft(objective.weighted()), names, seconds, seed=self.seed,
-                                  hints=hints)
+        child = Child(self.sink.text() + self._soft(objective.weighted()), names,
+                      max(0.05, deadline - time.perf_counter()), seed=self.seed, hints=hints)
+        self._rival = _Rival(child, self._synced().ctx)
+
+    def _rival_answer(self, best: Solution) -> tuple[Status, Solution | None]:
+        """The probes stopped short of the optimum: the MaxSAT engine's answer if it has one, else the best trace
+        (feasible)."""
+        if self._rival is None:
+            return Status.feasible, best
+        answer, values = self._rival.stop() or ("unknown", None)
+        self._rival = None
         if values is None:
             return (Status.infeasible, None) if answer == "unsat" else (Status.feasible, best)
         self.value = lambda var: bool(values[var])
@@ -195,23 +275,30 @@ class Z3Run:
         return "\n".join(f"(assert-soft (not {names[x]}) :weight {c})" if c > 0 else
                          f"(assert-soft {names[x]} :weight {-c})" for c, x in norm)
 
-    def _level(self, norm, offset: int, floor: int | None, best: Solution, held: list,
-               probing: float, deadline: float) -> tuple[int, int, Solution]:
+    def _level(self, norm, offset: int, floor: int | None, best: Solution, held: list, objective: Objective,
+               race: float | None, deadline: float, start: int | None = None) -> tuple[int, int, Solution]:
         """Minimise ``offset + sum(c * x)`` from the current model: probe the proven ``floor`` first (a
         tight floor is met in one step), then below the best value by 1, 2, 4, ... and, once a probe other than
-        the floor's is refused, bisect (:func:`_next_probe`). Probes start until ``probing``, or until
-        ``deadline`` while at most :data:`PROBE_GAP` values are left open (the MaxSAT engine, which starts
-        over, would have to prove the same bound). Returns the proved lower bound (equal to the value when
-        optimal), the best value and its trace."""
-        value = offset + sum(c for c, x in norm if self.value(x))
+        the floor's is refused, bisect (:func:`_next_probe`). At ``race`` the MaxSAT engine starts (a probe under
+        way is cut there and asked again); probes go on until ``deadline`` or the engine's proof. Returns the
+        proved lower bound (equal to the value when optimal), the best value and its trace."""
+        value = start if start is not None else offset + sum(c for c, x in norm if self.value(x))
         lowest = offset + sum(c for c, _ in norm if c < 0)  # no sum is below this
         proved = lowest if floor is None else max(lowest, floor)
         at_floor = floor is not None  # the first probe: the floor itself
         step = 1
         while proved < value:
+            waiting = race is not None and self._rival is None
+            if waiting and time.perf_counter() >= race:
+                self._start_rival(objective, best, deadline)
+                waiting = False
+            if self._rival is not None and self._rival.proof() is not None:
+                break
             probe = proved if at_floor else _next_probe(proved, value, step)
-            answer = self._probe(norm, probe - offset, held, deadline if value - proved <= PROBE_GAP else probing)
+            answer = self._probe(norm, probe - offset, held, race if waiting else deadline)
             if answer is None:
+                if waiting and time.perf_counter() < deadline:
+                    continue  # cut at the race's start: the same probe again, with the MaxSAT engine running
                 break
             if answer:
                 value = offset + sum(c for c, x in norm if self.value(x))
@@ -248,12 +335,13 @@ class Z3Run:
 
     def _probe(self, norm, bound: int, held: list, deadline: float) -> bool | None:
         """Is there a model with ``sum(c * x) <= bound`` (and the ``held`` assumptions)? True (its values in
-        :attr:`value`), False, or None when the time ran out."""
+        :attr:`value`), False, or None when the time ran out (or the MaxSAT engine's proof interrupted it)."""
         guard = self._bound(norm, bound)
         seconds = deadline - time.perf_counter()
         if seconds <= 0:
             return None
-        answer = _check(self._synced(), seconds, guard, *held)
+        with self._rival.checking() if self._rival is not None else contextlib.nullcontext():
+            answer = _check(self._synced(), seconds, guard, *held)
         if answer == z3.sat:
             self._read(self.solver.model())
             return True
@@ -280,12 +368,16 @@ class Z3Run:
             self.sent = (len(decls), len(body))
         return self.solver
 
-    def hint(self, lits) -> None:
-        """A first model to check (:meth:`_hinted`, under these literals as assumptions). Not an initial value of
+    def hint(self, lits, solution: Solution | None = None) -> None:
+        """A first model to check (:meth:`_hinted`, under these literals as assumptions), or, given the admissible
+        trace they describe, that trace itself with its real cost and length, unchecked: a probe below its values
+        that Z3 refuses proves it optimal as well (measured on the reference suite: a first check of the hint cost
+        4-7 ms per recording, of which the probe that follows it paid most anyway). Not an initial value of
         later checks: measured on six ladder rungs, starting the tie-breaking checks from the best trace's values
         (``set_initial_value``) took 4.7 s where starting without them took 3.8 s, and on the reference suite
         it cost more than the checks it was to speed up."""
         self.hints = [lit for lit in dict.fromkeys(lits) if abs(lit) > 1]
+        self.hinted = solution
 
     def _bool(self, var: int) -> z3.BoolRef:
         """The Z3 constant of variable ``var`` (by its symbol), made on first use through Z3's C API (``z3.Bool``

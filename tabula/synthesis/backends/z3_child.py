@@ -9,14 +9,59 @@ and sends back the answer and the model's values; the parent waits at most the l
 from __future__ import annotations
 
 import multiprocessing
+import time
 from typing import Sequence
 
 import z3
 
-__all__ = ["GRACE", "optimize"]
+__all__ = ["GRACE", "Child", "optimize"]
 
 GRACE = 0.25
 """Seconds past the time limit after which the child is killed."""
+
+
+class Child:
+    """One optimisation running in a forked child: started at once, waited for (or polled) later, killed at the
+    latest :data:`GRACE` seconds past its limit. ``optimize`` is start and wait in one."""
+
+    def __init__(self, text: str, symbols: Sequence[str | None], seconds: float, *, seed: int,
+                 hints: Sequence[tuple[str, bool]] = ()) -> None:
+        context = multiprocessing.get_context("fork")
+        self._receiver, sender = context.Pipe(duplex=False)
+        self._process = context.Process(target=_run, args=(sender, text, list(symbols), seconds, seed, list(hints)),
+                                        daemon=True)
+        self._process.start()
+        sender.close()
+        self._until = time.perf_counter() + seconds + GRACE
+        self._answer: tuple[str, bytes | None] | None = None
+
+    def wait(self, seconds: float | None = None) -> tuple[str, bytes | None] | None:
+        """The answer (see :func:`optimize`), waiting at most ``seconds`` (None: until the child's limit and
+        grace are up, then ``("unknown", None)``); None if it has not come within ``seconds``."""
+        if self._answer is not None:
+            return self._answer
+        left = max(0.0, self._until - time.perf_counter())
+        if self._receiver.poll(left if seconds is None else min(seconds, left)):
+            try:
+                self._answer = self._receiver.recv()
+            except EOFError:  # the child died without an answer
+                self._answer = ("unknown", None)
+        elif seconds is None or time.perf_counter() >= self._until:
+            self._answer = ("unknown", None)
+        if self._answer is not None:
+            self.stop()
+        return self._answer
+
+    def kill(self) -> None:
+        """Kill the child if it still runs (from any thread: a :meth:`wait` under way then ends)."""
+        self._process.kill()
+
+    def stop(self) -> None:
+        """Kill the child if it still runs, and reap it (idempotent)."""
+        if self._process.is_alive():
+            self._process.kill()
+        self._process.join()
+        self._receiver.close()
 
 
 def optimize(text: str, symbols: Sequence[str | None], seconds: float, *, seed: int,
@@ -25,24 +70,11 @@ def optimize(text: str, symbols: Sequence[str | None], seconds: float, *, seed: 
 
     Returns ``(answer, values)``: answer ``"sat"`` (optimal), ``"unsat"``, ``"model"`` (a model,
     optimality not proved) or ``"unknown"``; ``values[i]`` is the truth of ``symbols[i]`` (1 or 0)."""
-    context = multiprocessing.get_context("fork")
-    receiver, sender = context.Pipe(duplex=False)
-    child = context.Process(target=_run, args=(sender, text, list(symbols), seconds, seed, list(hints)),
-                            daemon=True)
-    child.start()
-    sender.close()
+    child = Child(text, symbols, seconds, seed=seed, hints=hints)
     try:
-        if receiver.poll(seconds + GRACE):
-            try:
-                return receiver.recv()
-            except EOFError:  # the child died without an answer
-                return "unknown", None
-        return "unknown", None
+        return child.wait()
     finally:
-        if child.is_alive():
-            child.kill()
-        child.join()
-        receiver.close()
+        child.stop()
 
 
 def _run(sender, text: str, symbols: list, seconds: float, seed: int, hints: list) -> None:

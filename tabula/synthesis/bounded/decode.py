@@ -8,7 +8,7 @@ from typing import Callable
 from tabula.errors import SynthesisError
 from tabula.model.trace import Trace
 from tabula.synthesis.bounded.encoding import Encoding
-from tabula.synthesis.bounded.pb import END, normalize, truth
+from tabula.synthesis.bounded.pb import END, FALSE, TRUE, normalize, truth
 
 __all__ = ["Solution", "decode"]
 
@@ -39,8 +39,26 @@ class Solution:
         lits.append(mode)
         if self.close is not None and self.close < enc.bound:
             lits.append(enc.close[self.close])
+            lits += self._replay_literals(enc)
         if self.rejoin in enc.rejoin_to:
             lits.append(enc.rejoin_to[self.rejoin])
+        return lits
+
+    def _replay_literals(self, enc: Encoding) -> list[int]:
+        """The replay rows as this trace has them: round ``r`` replays cycle position ``i`` exactly when the
+        replay is that long. (The rows are lower bounds in the encoding: fixing only the first visits, a model
+        may claim a longer replay than the trace has, and a minimisation would start from that claim; measured
+        on the r10 c1 loop rung: a claimed length of 36 for a trace of 24.)"""
+        n0 = len(self.prefix)
+        period = n0 - self.close
+        replay = len(self.indices) - n0
+        lits = []
+        for r, row in enumerate(enc.replayed):
+            for i, lit in enumerate(row):
+                if lit in (TRUE, FALSE):
+                    continue
+                inside = self.close <= i < n0 and r * period + i - self.close < replay
+                lits.append(lit if inside else -lit)
         return lits
 
 

@@ -6,8 +6,10 @@ empty prefix bounds it from below (both redundant: they cut no optimum). The dri
 bound ``N`` and stops once ``min(structural_bound, cost_bound(C)) <= N`` for the optimum ``C`` at
 ``N``: then no longer trace is cheaper, or as cheap and shorter (``encodings/README.md``, "The bound
 N"). Infeasible at the structural bound is infeasible; a relaxed solve then names the first
-requirement that cannot be met. The status is ``optimal`` only once the tie-break is proved too; a
-time limit ends in ``feasible`` with the best trace and a proven lower bound, or in ``timeout``.
+requirement that cannot be met. The status is ``optimal`` only once the tie-break is proved too: by the
+exact search's bounds where they certify it (:mod:`tabula.synthesis.search.certificate`), else by the solver,
+asked only where the bounds leave a smaller trace possible; a time limit ends in ``feasible`` with the best
+trace and a proven lower bound, or in ``timeout``.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from tabula.synthesis.checker import evaluate
 from tabula.synthesis.limits import check_time_limit
 from tabula.synthesis.search.beam import first_answer
 from tabula.synthesis.search.bounds import INF, Bounds
+from tabula.synthesis.search.certificate import open_options
 from tabula.synthesis.search.space import Space
 from tabula.synthesis.search.tables import Tables
 from tabula.synthesis.problem import TraceProblem
@@ -73,8 +76,9 @@ class SolverRun(Protocol):
     def satisfy(self, seconds: float) -> tuple[Status, Solution | None]:
         """Any model of the constraints so far: feasible (found), infeasible or timeout."""
 
-    def hint(self, lits: Sequence[int]) -> None:
-        """Literals a good solution makes true (a solver may start its search from them)."""
+    def hint(self, lits: Sequence[int], solution: Solution | None = None) -> None:
+        """Literals a good solution makes true (a solver may start its search from them); ``solution``: the
+        admissible trace they describe, with its real cost and length (a solver may take it as its first model)."""
 
     objective_bound: int | None
     """After :meth:`minimize`: a proven lower bound on the objective's first level, if the solver gives one."""
@@ -91,9 +95,10 @@ past ``deadline`` raises :class:`~tabula.synthesis.bounded.pb.OutOfTime`)."""
 
 @dataclass(frozen=True)
 class _Settled:
-    """The bound loop's success: the solver at the final bound and the optimum found there."""
+    """The optimum's cost and length settled: the trace, the bound ``N`` of the tie-break's model, and the
+    solver holding that model (None when none was built: the first answer met the floors)."""
 
-    run: SolverRun
+    run: SolverRun | None
     best: Solution
     bound: int
 
@@ -112,6 +117,11 @@ class Driver:
         self.started = time.perf_counter()
         self.lower = 0
         """A proven lower bound on the optimal cost."""
+        self.tables: Tables | None = None
+        self.bounds: Bounds | None = None
+        self.seen: dict[tuple, tuple[int, int]] = {}
+        """The exact search's tables and bounds, and the bounds of the keys met (the first answer's, and the
+        tie-break certificate's)."""
         self.root: tuple[int, int] | None = None
         """The exact search's admissible bounds at the empty prefix: the cost, and the length of every
         trace that costs no more than that (:meth:`Bounds.evaluate`), when ``exact_bound``."""
@@ -125,27 +135,47 @@ class Driver:
         settled = self._at_the_floors(analysis, first) or self._bound_loop(analysis, first)
         if isinstance(settled, Answer):
             return settled
-        run, best = settled.run, settled.best
+        best = settled.best
         self.lower = best.cost
-        enc = run.encoding
-        enc.fix_cost_and_length(best.cost, best.length)
+        options = self._open_options(best)
+        if options == frozenset():
+            return self._answer(Status.optimal, best, settled.bound)
         try:
+            run = settled.run or self.factory(self.problem, analysis, settled.bound, False,
+                                              deadline=self.started + self.time_limit)
+            enc = run.encoding
+            enc.fix_cost_and_length(best.cost, best.length)
             tie = TieBreak(enc, best.length)
             run.hint(best.literals(enc) + [tie.literal(t, g) for t, g in enumerate(best.indices)])
-            lex = self._lex_by_search if run.lex_by_search else self._lex_by_weights
-            best, proved = lex(run, tie, best)
-        except OutOfTime:  # building the tie-breaking constraints ran past the limit
+            if run.lex_by_search:
+                best, proved = self._lex_by_search(run, tie, best, options)
+            else:
+                best, proved = self._lex_by_weights(run, tie, best)
+        except OutOfTime:  # building the tie-breaking model or constraints ran past the limit
             proved = False
         if proved:
             return self._answer(Status.optimal, best, settled.bound)
         return self._answer(Status.feasible, best, settled.bound,
                             "time limit reached after the optimal cost was proved, before the tie-break was settled")
 
+    def _open_options(self, best: Solution) -> frozenset[tuple[int, int]] | None:
+        """Where a smaller trace of ``best``'s (proved optimal) cost and length may leave it, the exact search's
+        bounds ruling out the rest (:func:`~tabula.synthesis.search.certificate.open_options`; empty: ``best`` is
+        the tie-break's choice, and no solver need settle it); None without those bounds (``exact_bound``)."""
+        if not self.exact_bound or self.tables is None:
+            return None
+        options = open_options(self.tables, self.bounds, best.indices, best.cost, best.length, seen=self.seen)
+        logger.debug("%s: the tie-break %s by the exact search's bounds", self.name,
+                     "is certified" if options == frozenset() else
+                     f"leaves {'every option' if options is None else len(options)} open")
+        return options
+
     def _first_answer(self) -> Solution | None:
         """The beam search's trace (an upper bound and a hint), and the exact search's admissible
         bound at the empty prefix (``self.lower``)."""
-        tables = Tables(self.problem)
-        bounds, seen = Bounds(tables), {}
+        self.tables = tables = Tables(self.problem)
+        self.bounds = bounds = Bounds(tables)
+        seen = self.seen
         if self.exact_bound:
             cost, length = bounds.evaluate(Space(tables).root())
             if cost < INF:
@@ -187,7 +217,7 @@ class Driver:
                 if run.caps_cost:
                     enc.formula.linear(enc.cost_terms, None, incumbent.cost)
                 if len(incumbent.prefix) <= N:
-                    run.hint(incumbent.literals(enc))
+                    run.hint(incumbent.literals(enc), incumbent)
             if self.lower > 0:
                 enc.formula.linear(enc.cost_terms, self.lower, None)
             objective = self._objective_fixing_known_cost(enc, incumbent)
@@ -217,21 +247,17 @@ class Driver:
     def _at_the_floors(self, analysis: Analysis, first: Solution | None) -> _Settled | None:
         """The first answer, settled without a solve when it meets both of the exact search's floors: it costs the
         proven lower bound, so no trace is cheaper, and its length is the proven least length of the traces that
-        cost that much, so none as cheap is shorter. The tie-break then runs at the loop's first bound, or at the
-        least bound the settling rules allow if that is more: every trace that costs that much has at most
-        ``cost_bound`` first-visit positions (within the structural bound), and every trace as long has at most its
-        length. (Measured: at exactly that least bound CP-SAT's tie-break on the r12 c1 rung ran past 10 s where with
-        the first bound's slack it takes 0.4 s.)"""
+        cost that much, so none as cheap is shorter. A tie-break model, if one is needed, is built at the loop's
+        first bound, or at the least bound the settling rules allow if that is more: every trace that costs that
+        much has at most ``cost_bound`` first-visit positions (within the structural bound), and every trace as
+        long has at most its length. (Measured: at exactly that least bound CP-SAT's tie-break on the r12 c1 rung
+        ran past 10 s where with the first bound's slack it takes 0.4 s.)"""
         if first is None or self.root is None or (first.cost, first.length) != self.root or first.cost > self.lower:
             return None
         N = max(analysis.initial_bound(), min(first.length, analysis.cost_bound(first.cost)))
-        try:
-            run = self.factory(self.problem, analysis, N, False, deadline=self.started + self.time_limit)
-        except OutOfTime:
-            return None
         logger.debug("%s: N=%d the first answer meets the floors: cost=%d length=%d", self.name, N, first.cost,
                      first.length)
-        return _Settled(run, first, N)
+        return _Settled(None, first, N)
 
     def _objective_fixing_known_cost(self, enc: Encoding, incumbent: Solution | None) -> Objective:
         """What the bound loop minimises: the cost, then the length (the cost's floor: the proven lower
@@ -284,9 +310,12 @@ class Driver:
             tie.fix(t0, best.indices[t0:t1])
         return best, True
 
-    def _lex_by_search(self, run: SolverRun, tie: TieBreak, best: Solution) -> tuple[Solution, bool]:
+    def _lex_by_search(self, run: SolverRun, tie: TieBreak, best: Solution,
+                       options: frozenset[tuple[int, int]] | None) -> tuple[Solution, bool]:
+        """Ask for a smaller trace until there is none; each time only where the bounds leave it open (``options``
+        for the first, :meth:`_open_options` for each trace found)."""
         while True:
-            tie.require_smaller(best.indices)
+            tie.require_smaller(best.indices, options)
             started = time.perf_counter()
             status, better = run.satisfy(self.remaining())
             self.calls += 1
@@ -296,6 +325,9 @@ class Driver:
             if status is not Status.feasible or better is None:
                 return best, False  # out of time: the cost is still proved minimal
             best = better
+            options = self._open_options(best)
+            if options == frozenset():
+                return best, True
 
     def remaining(self) -> float:
         """Seconds left of the time limit (never quite zero: a solver needs a positive limit)."""

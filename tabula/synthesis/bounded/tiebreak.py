@@ -8,7 +8,7 @@ a smaller trace until there is none (Z3's incremental solver).
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import AbstractSet, Sequence
 
 from tabula.synthesis.bounded.encoding import Encoding
 from tabula.synthesis.bounded.pb import TRUE, K
@@ -104,15 +104,22 @@ class TieBreak:
         for t, g in enumerate(indices, start=t0):
             self.encoding.formula.clause([self.literal(t, g)])
 
-    def require_smaller(self, trace: Sequence[int]) -> None:
-        """Require a whole trace lexicographically smaller than ``trace`` (candidate indices)."""
+    def require_smaller(self, trace: Sequence[int], options: AbstractSet[tuple[int, int]] | None = None) -> None:
+        """Require a whole trace lexicographically smaller than ``trace`` (candidate indices): equal up to some
+        position ``t``, a smaller candidate there. ``options``: the only pairs ``(t, g)`` of a position and a
+        smaller candidate there that may hold (the others ruled out, :mod:`tabula.synthesis.search.certificate`);
+        None: any."""
         f = self.encoding.formula
         self.rounds += 1
         r = self.rounds
         eq = TRUE
-        options = []
+        choices = []
         for t, g in enumerate(trace):
-            smaller = [self.trace_at[t][n] for n, h in enumerate(self.encoding.candidates) if h < g]
-            options.append(f.AND(K("lex-less", r, t), [eq, f.OR(K("lex-smaller", r, t), smaller)]))
+            if options is None:
+                smaller = [self.trace_at[t][n] for n, h in enumerate(self.encoding.candidates) if h < g]
+            else:
+                smaller = [self.literal(t, h) for s, h in sorted(options) if s == t and h in self.column]
+            if smaller:
+                choices.append(f.AND(K("lex-less", r, t), [eq, f.OR(K("lex-smaller", r, t), smaller)]))
             eq = f.AND(K("lex-equal", r, t + 1), [eq, self.literal(t, g)])
-        f.clause(options)
+        f.clause(choices)
