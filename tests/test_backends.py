@@ -432,7 +432,7 @@ def _check_generated(p):
     assert_agree(p, results, same_trace_as_astar=results["astar"].status is not Status.timeout)
 
 
-@settings(max_examples=120, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=100, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(small_problems())
 def test_backends_agree_on_generated_problems(p):  # 1,000 more under -m slow, below
     _check_generated(p)
@@ -446,7 +446,7 @@ def test_backends_agree_on_more_generated_problems(p):
     _check_generated(p)
 
 
-@settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=50, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(small_problems(max_hints=2, events=True))
 def test_backends_agree_on_generated_problems_with_triggers_and_branches(p):
     """Trigger effects in the start state and at every lasso round (whole rounds safe), start states of

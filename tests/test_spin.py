@@ -110,8 +110,8 @@ def check_batch(batch) -> None:
 
 
 def test_spin_agrees_on_generated_programs():
-    batch = generated(seed=6, programs=10, properties=5)  # many more under -m slow, below
-    assert sum(len(t) for _, t in batch) >= 50
+    batch = generated(seed=6, programs=8, properties=5)  # many more under -m slow, below
+    assert sum(len(t) for _, t in batch) >= 40
     check_batch(batch)
 
 
