@@ -14,15 +14,16 @@ from typing import Sequence
 
 import z3
 
-__all__ = ["GRACE", "Child", "optimize"]
+__all__ = ["GRACE", "Child"]
 
 GRACE = 0.25
 """Seconds past the time limit after which the child is killed."""
 
 
 class Child:
-    """One optimisation running in a forked child: started at once, waited for (or polled) later, killed at the
-    latest :data:`GRACE` seconds past its limit. ``optimize`` is start and wait in one."""
+    """One optimisation of ``text`` (SMT-LIB with soft constraints, parsed into a fresh ``z3.Optimize``) running in
+    a forked child: started at once, waited for later (from another thread if need be), killed at the latest
+    :data:`GRACE` seconds past its limit."""
 
     def __init__(self, text: str, symbols: Sequence[str | None], seconds: float, *, seed: int,
                  hints: Sequence[tuple[str, bool]] = ()) -> None:
@@ -35,20 +36,18 @@ class Child:
         self._until = time.perf_counter() + seconds + GRACE
         self._answer: tuple[str, bytes | None] | None = None
 
-    def wait(self, seconds: float | None = None) -> tuple[str, bytes | None] | None:
-        """The answer (see :func:`optimize`), waiting at most ``seconds`` (None: until the child's limit and
-        grace are up, then ``("unknown", None)``); None if it has not come within ``seconds``."""
-        if self._answer is not None:
-            return self._answer
-        left = max(0.0, self._until - time.perf_counter())
-        if self._receiver.poll(left if seconds is None else min(seconds, left)):
-            try:
-                self._answer = self._receiver.recv()
-            except EOFError:  # the child died without an answer
+    def wait(self) -> tuple[str, bytes | None]:
+        """The answer, once it comes or the child's limit and grace are up (then ``("unknown", None)``):
+        ``"sat"`` (optimal), ``"unsat"``, ``"model"`` (a model, optimality not proved) or ``"unknown"``, with
+        ``values[i]`` the truth of ``symbols[i]`` (1 or 0) where there is a model. The child is reaped."""
+        if self._answer is None:
+            if self._receiver.poll(max(0.0, self._until - time.perf_counter())):
+                try:
+                    self._answer = self._receiver.recv()
+                except EOFError:  # the child died (or was killed) without an answer
+                    self._answer = ("unknown", None)
+            else:
                 self._answer = ("unknown", None)
-        elif seconds is None or time.perf_counter() >= self._until:
-            self._answer = ("unknown", None)
-        if self._answer is not None:
             self.stop()
         return self._answer
 
@@ -62,19 +61,6 @@ class Child:
             self._process.kill()
         self._process.join()
         self._receiver.close()
-
-
-def optimize(text: str, symbols: Sequence[str | None], seconds: float, *, seed: int,
-             hints: Sequence[tuple[str, bool]] = ()) -> tuple[str, bytes | None]:
-    """Parse ``text`` (SMT-LIB with soft constraints) into a fresh ``z3.Optimize`` and check it.
-
-    Returns ``(answer, values)``: answer ``"sat"`` (optimal), ``"unsat"``, ``"model"`` (a model,
-    optimality not proved) or ``"unknown"``; ``values[i]`` is the truth of ``symbols[i]`` (1 or 0)."""
-    child = Child(text, symbols, seconds, seed=seed, hints=hints)
-    try:
-        return child.wait()
-    finally:
-        child.stop()
 
 
 def _run(sender, text: str, symbols: list, seconds: float, seed: int, hints: list) -> None:
